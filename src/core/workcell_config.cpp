@@ -1,0 +1,342 @@
+#include "core/workcell_config.hpp"
+
+#include <fmt/format.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "core/embedded_files.hpp"
+#include "core/yaml_reader.hpp"
+
+namespace cellguard {
+
+std::string_view to_string(Modality m) { return m == Modality::range ? "range" : "stereo"; }
+
+std::string_view to_string(AccessFace f) {
+  switch (f) {
+    case AccessFace::x_min: return "x_min";
+    case AccessFace::x_max: return "x_max";
+    case AccessFace::y_min: return "y_min";
+    case AccessFace::y_max: return "y_max";
+    case AccessFace::z_max: return "z_max";
+  }
+  return "?";
+}
+
+uint64_t fnv1a64(std::string_view text, uint64_t seed) {
+  uint64_t h = seed;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+std::filesystem::path shared_dir() {
+  if (const char* env = std::getenv("CELLGUARD_SHARED_DIR"); env && *env) return env;
+#ifdef CELLGUARD_SHARED_DIR_DEFAULT
+  return CELLGUARD_SHARED_DIR_DEFAULT;
+#else
+  return "../shared";
+#endif
+}
+
+int WorkcellConfig::sensor_index(std::string_view id) const {
+  for (size_t i = 0; i < sensors.size(); ++i)
+    if (sensors[i].id == id) return int(i);
+  return -1;
+}
+
+int WorkcellConfig::robot_index(std::string_view id) const {
+  for (size_t i = 0; i < robots.size(); ++i)
+    if (robots[i].id == id) return int(i);
+  return -1;
+}
+
+namespace {
+
+void read_timing(YamlValue v, TimingConfig& t) {
+  MapReader m(v);
+  if (auto x = m.optional("sensor_period_s")) t.sensor_period_s = x->positive();
+  if (auto x = m.optional("processing_latency_s")) t.processing_latency_s = x->non_negative();
+  if (auto x = m.optional("robot_stop_time_s")) t.robot_stop_time_s = x->non_negative();
+  if (auto x = m.optional("sync_window_s")) t.sync_window_s = x->positive();
+  if (auto x = m.optional("cycle_deadline_s")) t.cycle_deadline_s = x->positive();
+  if (auto x = m.optional("warning_extra_s")) t.warning_extra_s = x->non_negative();
+  m.finish();
+}
+
+void read_people(YamlValue v, PeopleConfig& p) {
+  MapReader m(v);
+  if (auto x = m.optional("max_speed_m_s")) p.max_speed_m_s = x->positive();
+  if (auto x = m.optional("min_blob_voxels")) p.min_blob_voxels = x->integer_at_least(1);
+  if (auto x = m.optional("connectivity")) p.connectivity = std::stoi(x->one_of({"6", "18", "26"}));
+  if (auto x = m.optional("intrusion_allowance_m")) p.intrusion_allowance_m = x->non_negative();
+  if (auto x = m.optional("measurement_uncertainty_m")) p.measurement_uncertainty_m = x->non_negative();
+  if (auto x = m.optional("track_gate_m")) p.track_gate_m = x->positive();
+  m.finish();
+}
+
+void read_safety(YamlValue v, SafetyConfig& s) {
+  MapReader m(v);
+  if (auto x = m.optional("slow_speed_factor")) s.slow_speed_factor = x->number_in(0.0, 1.0);
+  if (auto x = m.optional("resume_hold_s")) s.resume_hold_s = x->non_negative();
+  if (auto x = m.optional("robot_margin_m")) s.robot_margin_m = x->non_negative();
+  m.finish();
+}
+
+void read_fusion(YamlValue v, FusionConfig& f) {
+  MapReader m(v);
+  if (auto x = m.optional("log_odds_occupied")) f.log_odds_occupied = x->positive();
+  if (auto x = m.optional("log_odds_free")) {
+    f.log_odds_free = x->number();
+    if (!(f.log_odds_free < 0)) x->fail_expected("a number < 0");
+  }
+  if (auto x = m.optional("clamp_min")) {
+    f.clamp_min = x->number();
+    if (!(f.clamp_min < 0)) x->fail_expected("a number < 0");
+  }
+  if (auto x = m.optional("clamp_max")) f.clamp_max = x->positive();
+  auto occ = m.optional("occupied_threshold");
+  if (occ) f.occupied_threshold = occ->positive();
+  if (auto x = m.optional("free_threshold")) {
+    f.free_threshold = x->number();
+    if (!(f.free_threshold < 0)) x->fail_expected("a number < 0");
+  }
+  if (auto x = m.optional("band_min_m")) f.band_min_m = x->non_negative();
+  if (auto x = m.optional("integrator"))
+    f.integrator = x->one_of({"projective", "raycast"}) == "projective" ? Integrator::projective : Integrator::raycast;
+  if (auto x = m.optional("mixed_pixel_filter")) f.mixed_pixel_filter = x->boolean();
+  m.finish();
+  if (f.occupied_threshold > f.clamp_max * 4)
+    (occ ? *occ : m.value()).fail(fmt::format("expected occupied_threshold reachable by fused evidence, got {}", f.occupied_threshold));
+}
+
+void read_background(YamlValue v, BackgroundConfig& b) {
+  MapReader m(v);
+  if (auto x = m.optional("learn_frames")) b.learn_frames = x->integer_at_least(1);
+  if (auto x = m.optional("robot_exclusion_margin_m")) b.robot_exclusion_margin_m = x->non_negative();
+  if (auto x = m.optional("allow_absorb")) b.allow_absorb = x->boolean();
+  if (auto x = m.optional("absorb_after_s")) b.absorb_after_s = x->positive();
+  m.finish();
+}
+
+SensorConfig read_sensor(YamlValue v) {
+  MapReader m(v);
+  SensorConfig s;
+  s.id = m.required("id").string();
+  s.modality = m.required("modality").one_of({"range", "stereo"}) == "range" ? Modality::range : Modality::stereo;
+  {
+    MapReader r(m.required("resolution"));
+    s.width_px = r.required("width_px").integer_at_least(1);
+    s.height_px = r.required("height_px").integer_at_least(1);
+    r.finish();
+  }
+  {
+    MapReader in(m.required("intrinsics"));
+    s.intrinsics.fx = in.required("fx").positive();
+    s.intrinsics.fy = in.required("fy").positive();
+    s.intrinsics.cx = in.required("cx").number();
+    s.intrinsics.cy = in.required("cy").number();
+    if (auto d = in.optional("distortion")) {
+      const auto k = d->numbers(5);
+      std::copy(k.begin(), k.end(), s.intrinsics.distortion.begin());
+    }
+    in.finish();
+  }
+  s.T_world_sensor = m.required("T_world_sensor").pose();
+  if (auto x = m.optional("frame_rate_hz")) s.frame_rate_hz = x->positive();
+  if (auto x = m.optional("phase_s")) s.phase_s = x->non_negative();
+  if (auto rm = m.optional("range_m")) {
+    MapReader r(*rm);
+    auto lo = r.required("min");
+    s.min_range_m = lo.non_negative();
+    auto hi = r.required("max");
+    s.max_range_m = hi.positive();
+    r.finish();
+    if (s.max_range_m <= s.min_range_m)
+      hi.fail(fmt::format("expected a number > range_m.min ({}), got {}", s.min_range_m, s.max_range_m));
+  }
+  auto range = m.optional("range");
+  auto stereo = m.optional("stereo");
+  if (s.modality == Modality::range && stereo) stereo->fail("stereo parameters given for a range sensor");
+  if (s.modality == Modality::stereo && range) range->fail("range parameters given for a stereo sensor");
+  if (range) {
+    MapReader r(*range);
+    if (auto x = r.optional("noise_sigma_at_1m_m")) s.range.noise_sigma_at_1m_m = x->positive();
+    if (auto x = r.optional("noise_growth_per_m")) s.range.noise_growth_per_m = x->non_negative();
+    if (auto x = r.optional("exposure_s")) s.range.exposure_s = x->positive();
+    if (auto x = r.optional("min_ir_return")) s.range.min_ir_return = x->number_in(0.0, 1.0);
+    r.finish();
+  }
+  if (stereo) {
+    MapReader r(*stereo);
+    if (auto x = r.optional("baseline_m")) s.stereo.baseline_m = x->positive();
+    if (auto x = r.optional("disparity_sigma_px")) s.stereo.disparity_sigma_px = x->positive();
+    if (auto x = r.optional("exposure_s")) s.stereo.exposure_s = x->positive();
+    if (auto x = r.optional("min_texture")) s.stereo.min_texture = x->number_in(0.0, 1.0);
+    r.finish();
+  }
+  m.finish();
+  return s;
+}
+
+ToolConfig read_tool(YamlValue v, const std::filesystem::path& base_dir) {
+  MapReader m(v);
+  ToolConfig t;
+  t.id = m.required("id").string();
+  t.link = m.required("link").string();
+  auto mesh = m.optional("mesh");
+  auto box = m.optional("box_size_m");
+  if (mesh && box) box->fail("give either mesh or box_size_m, not both");
+  if (!mesh && !box) m.value().fail("missing required key: mesh or box_size_m");
+  if (mesh) {
+    t.mesh = mesh->path_value(base_dir);
+    if (!std::filesystem::exists(t.mesh)) mesh->fail(fmt::format("file not found: {}", t.mesh.string()));
+  }
+  if (box) {
+    const Vec3d b = box->vec3();
+    if (!(b.array() > 0).all()) box->fail_expected("three sizes > 0");
+    t.box_size_m = b;
+  }
+  if (auto x = m.optional("mesh_scale")) t.mesh_scale = x->positive();
+  if (auto x = m.optional("T_link_tool")) t.T_link_tool = x->pose();
+  m.finish();
+  return t;
+}
+
+RobotConfig read_robot(YamlValue v, const std::filesystem::path& base_dir) {
+  MapReader m(v);
+  RobotConfig r;
+  r.id = m.required("id").string();
+  auto urdf = m.required("urdf");
+  r.urdf = urdf.path_value(base_dir);
+  if (!std::filesystem::exists(r.urdf)) urdf.fail(fmt::format("file not found: {}", r.urdf.string()));
+  if (auto x = m.optional("T_world_base")) r.T_world_base = x->pose();
+  auto acc = m.required("max_accel_rad_s2");
+  if (acc.is_sequence()) {
+    for (const auto& item : acc.items()) r.max_accel_rad_s2.push_back(item.positive());
+    if (r.max_accel_rad_s2.empty()) acc.fail_expected("a number > 0 or a list of them");
+  } else {
+    r.max_accel_rad_s2.push_back(acc.positive());
+  }
+  if (auto x = m.optional("geometry"))
+    r.geometry = x->one_of({"collision", "visual"}) == "collision" ? GeometrySource::collision : GeometrySource::visual;
+  if (auto tools = m.optional("tools"))
+    for (const auto& t : tools->items()) r.tools.push_back(read_tool(t, base_dir));
+  m.finish();
+  return r;
+}
+
+AccessFace read_face(const YamlValue& v) {
+  const std::string s = v.one_of({"x_min", "x_max", "y_min", "y_max", "z_max"});
+  if (s == "x_min") return AccessFace::x_min;
+  if (s == "x_max") return AccessFace::x_max;
+  if (s == "y_min") return AccessFace::y_min;
+  if (s == "y_max") return AccessFace::y_max;
+  return AccessFace::z_max;
+}
+
+void check_voxel_count(const YamlValue& where, const Vec3d& lo, const Vec3d& hi, double voxel) {
+  const Vec3d n = (hi - lo) / voxel;
+  const double count = std::ceil(n.x()) * std::ceil(n.y()) * std::ceil(n.z());
+  if (count > 2.0e8)
+    where.fail(fmt::format("expected at most 200 million voxels, got {:.0f} (grid {:.0f} x {:.0f} x {:.0f})",
+                           count, std::ceil(n.x()), std::ceil(n.y()), std::ceil(n.z())));
+}
+
+}  // namespace
+
+WorkcellConfig load_workcell_text(std::string_view yaml_text, std::string_view source_name,
+                                  const std::filesystem::path& base_dir) {
+  const YamlValue root = parse_yaml(yaml_text, source_name);
+  MapReader m(root);
+  WorkcellConfig c;
+  c.source_name = std::string(source_name);
+  c.content_hash = fnv1a64(yaml_text);
+  auto version = m.required("version");
+  c.version = version.integer();
+  if (c.version != 1) version.fail_expected("1 (the only supported version)");
+  if (auto n = m.optional("name")) c.name = n->string();
+  {
+    auto bounds = m.required("bounds_m");
+    MapReader b(bounds);
+    c.bounds_min_m = b.required("min").vec3();
+    auto hi = b.required("max");
+    c.bounds_max_m = hi.vec3();
+    b.finish();
+    for (int a = 0; a < 3; ++a)
+      if (!(c.bounds_max_m[a] > c.bounds_min_m[a]))
+        hi.fail(fmt::format("expected max > min on every axis, got {} {} <= min {}", "xyz"[a],
+                            c.bounds_max_m[a], c.bounds_min_m[a]));
+  }
+  auto voxel = m.required("voxel_size_m");
+  c.voxel_size_m = voxel.positive();
+  if (c.voxel_size_m > (c.bounds_max_m - c.bounds_min_m).minCoeff())
+    voxel.fail(fmt::format("expected a voxel size no larger than the smallest bounds extent ({} m), got {}",
+                           (c.bounds_max_m - c.bounds_min_m).minCoeff(), c.voxel_size_m));
+  check_voxel_count(voxel, c.bounds_min_m, c.bounds_max_m, c.voxel_size_m);
+  if (auto x = m.optional("timing")) read_timing(*x, c.timing);
+  if (auto x = m.optional("people")) read_people(*x, c.people);
+  if (auto x = m.optional("safety")) read_safety(*x, c.safety);
+  if (auto x = m.optional("fusion")) read_fusion(*x, c.fusion);
+  if (auto x = m.optional("background")) read_background(*x, c.background);
+  if (auto x = m.optional("access_faces")) {
+    c.access_faces.clear();
+    for (const auto& f : x->items()) c.access_faces.push_back(read_face(f));
+  }
+  {
+    auto sensors = m.required("sensors");
+    std::set<std::string> ids;
+    for (const auto& s : sensors.items()) {
+      c.sensors.push_back(read_sensor(s));
+      if (!ids.insert(c.sensors.back().id).second)
+        s.fail(fmt::format("duplicate sensor id '{}'", c.sensors.back().id));
+    }
+    if (c.sensors.empty()) sensors.fail_expected("at least one sensor");
+  }
+  if (auto robots = m.optional("robots")) {
+    std::set<std::string> ids;
+    for (const auto& r : robots->items()) {
+      c.robots.push_back(read_robot(r, base_dir));
+      if (!ids.insert(c.robots.back().id).second)
+        r.fail(fmt::format("duplicate robot id '{}'", c.robots.back().id));
+    }
+  }
+  m.finish();
+  return c;
+}
+
+WorkcellConfig load_workcell_file(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw ConfigError(fmt::format("{}: cannot open file", file.string()));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return load_workcell_text(ss.str(), file.filename().string(), std::filesystem::absolute(file).parent_path());
+}
+
+std::string_view default_workcell_yaml() { return embedded_file("default_workcell.yaml"); }
+
+WorkcellConfig default_workcell() {
+  return load_workcell_text(default_workcell_yaml(), "default_workcell.yaml (embedded)",
+                            std::filesystem::current_path());
+}
+
+void set_voxel_size(WorkcellConfig& cfg, double voxel_size_m) {
+  if (!(voxel_size_m > 0) || !std::isfinite(voxel_size_m))
+    throw ConfigError(fmt::format("--voxel-size: expected a number > 0, got {}", voxel_size_m));
+  if (voxel_size_m > (cfg.bounds_max_m - cfg.bounds_min_m).minCoeff())
+    throw ConfigError(fmt::format("--voxel-size: expected at most the smallest bounds extent, got {}", voxel_size_m));
+  cfg.voxel_size_m = voxel_size_m;
+  cfg.content_hash = fnv1a64(fmt::format("voxel_size_m={}", voxel_size_m), cfg.content_hash);
+}
+
+std::string_view embedded_file(std::string_view name) {
+  for (const auto& f : embedded_files())
+    if (f.name == name) return f.content;
+  throw std::out_of_range(fmt::format("no embedded file '{}'", name));
+}
+
+}  // namespace cellguard

@@ -1,0 +1,267 @@
+#include "core/yaml_reader.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "core/workcell_config.hpp"
+
+namespace cellguard {
+
+namespace {
+
+std::string join_path(const std::string& parent, std::string_view key) {
+  return parent.empty() ? std::string(key) : parent + "." + std::string(key);
+}
+
+bool parse_double(const std::string& s, double& out) {
+  if (s.empty()) return false;
+  char* end = nullptr;
+  out = std::strtod(s.c_str(), &end);
+  return end == s.c_str() + s.size();
+}
+
+}  // namespace
+
+size_t edit_distance(std::string_view a, std::string_view b) {
+  std::vector<size_t> prev(b.size() + 1), cur(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) prev[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    cur[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j)
+      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+    std::swap(prev, cur);
+  }
+  return prev[b.size()];
+}
+
+YamlValue::YamlValue(YAML::Node node, std::shared_ptr<const std::string> file, std::string path)
+    : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {}
+
+void YamlValue::fail(std::string_view message) const {
+  if (path_.empty()) throw ConfigError(fmt::format("{}: {}", *file_, message));
+  throw ConfigError(fmt::format("{}: {}: {}", *file_, path_, message));
+}
+
+void YamlValue::fail_expected(std::string_view expected) const {
+  fail(fmt::format("expected {}, got {}", expected, describe()));
+}
+
+std::string YamlValue::describe() const {
+  if (!node_.IsDefined() || node_.IsNull()) return "nothing";
+  if (node_.IsMap()) return "a map";
+  if (node_.IsSequence()) return "a list";
+  const std::string s = node_.Scalar();
+  return s.empty() ? "an empty string" : s;
+}
+
+double YamlValue::number() const {
+  double v = 0;
+  if (!node_.IsScalar() || !parse_double(node_.Scalar(), v) || !std::isfinite(v))
+    fail_expected("a number");
+  return v;
+}
+
+double YamlValue::positive() const {
+  double v = 0;
+  if (!node_.IsScalar() || !parse_double(node_.Scalar(), v) || !std::isfinite(v) || !(v > 0))
+    fail_expected("a number > 0");
+  return v;
+}
+
+double YamlValue::non_negative() const {
+  double v = 0;
+  if (!node_.IsScalar() || !parse_double(node_.Scalar(), v) || !std::isfinite(v) || v < 0)
+    fail_expected("a number >= 0");
+  return v;
+}
+
+double YamlValue::number_in(double lo, double hi) const {
+  double v = 0;
+  if (!node_.IsScalar() || !parse_double(node_.Scalar(), v) || !std::isfinite(v) || v < lo || v > hi)
+    fail_expected(fmt::format("a number in [{}, {}]", lo, hi));
+  return v;
+}
+
+int YamlValue::integer() const {
+  double v = 0;
+  if (!node_.IsScalar() || !parse_double(node_.Scalar(), v) || v != std::floor(v) ||
+      std::abs(v) > 2e9)
+    fail_expected("an integer");
+  return int(v);
+}
+
+int YamlValue::integer_at_least(int lo) const {
+  double v = 0;
+  if (!node_.IsScalar() || !parse_double(node_.Scalar(), v) || v != std::floor(v) || v < lo ||
+      v > 2e9)
+    fail_expected(fmt::format("an integer >= {}", lo));
+  return int(v);
+}
+
+bool YamlValue::boolean() const {
+  if (node_.IsScalar()) {
+    const std::string& s = node_.Scalar();
+    if (s == "true") return true;
+    if (s == "false") return false;
+  }
+  fail_expected("true or false");
+}
+
+std::string YamlValue::string() const {
+  if (!node_.IsScalar() || node_.Scalar().empty()) fail_expected("a non-empty string");
+  return node_.Scalar();
+}
+
+std::string YamlValue::one_of(const std::vector<std::string>& choices) const {
+  std::string list;
+  for (size_t i = 0; i < choices.size(); ++i)
+    list += (i ? (i + 1 == choices.size() ? " or " : ", ") : "") + ("'" + choices[i] + "'");
+  if (!node_.IsScalar()) fail_expected("one of " + list);
+  const std::string s = node_.Scalar();
+  if (std::find(choices.begin(), choices.end(), s) == choices.end()) fail_expected("one of " + list);
+  return s;
+}
+
+std::vector<YamlValue> YamlValue::items() const {
+  if (!node_.IsSequence()) fail_expected("a list");
+  std::vector<YamlValue> out;
+  for (size_t i = 0; i < node_.size(); ++i)
+    out.emplace_back(node_[i], file_, fmt::format("{}[{}]", path_, i));
+  return out;
+}
+
+std::vector<double> YamlValue::numbers() const {
+  if (!node_.IsSequence()) fail_expected("a list of numbers");
+  std::vector<double> out;
+  for (const auto& item : items()) out.push_back(item.number());
+  return out;
+}
+
+std::vector<double> YamlValue::numbers(size_t n) const {
+  if (!node_.IsSequence() || node_.size() != n) fail_expected(fmt::format("a list of {} numbers", n));
+  return numbers();
+}
+
+Vec3d YamlValue::vec3() const {
+  const auto v = numbers(3);
+  return {v[0], v[1], v[2]};
+}
+
+std::filesystem::path YamlValue::path_value(const std::filesystem::path& base_dir) const {
+  std::string s = string();
+  const std::string token = "${shared}";
+  if (const auto pos = s.find(token); pos != std::string::npos)
+    s.replace(pos, token.size(), shared_dir().string());
+  std::filesystem::path p(s);
+  if (p.is_relative()) p = base_dir / p;
+  return p.lexically_normal();
+}
+
+Pose3d YamlValue::pose() const {
+  MapReader m(*this);
+  Pose3d T = Pose3d::Identity();
+  if (auto mat = m.optional("matrix")) {
+    const auto rows = mat->items();
+    if (rows.size() != 4) mat->fail_expected("a 4x4 matrix (4 rows of 4 numbers)");
+    Mat4d M;
+    for (int r = 0; r < 4; ++r) {
+      const auto row = rows[size_t(r)].numbers(4);
+      for (int c = 0; c < 4; ++c) M(r, c) = row[size_t(c)];
+    }
+    if (!is_rigid_transform(M, 1e-4))
+      mat->fail("expected a rigid transform (orthonormal rotation, det +1, last row 0 0 0 1), got a matrix that is not");
+    T.matrix() = M;
+    // Re-orthonormalise the tolerated rounding so downstream math sees an exact rotation.
+    Eigen::JacobiSVD<Mat3d> svd(T.linear(), Eigen::ComputeFullU | Eigen::ComputeFullV);
+    T.linear() = svd.matrixU() * svd.matrixV().transpose();
+  } else if (auto pos = m.optional("position_m")) {
+    const Vec3d eye = pos->vec3();
+    auto target = m.required("look_at_m");
+    const Vec3d at = target.vec3();
+    Vec3d up = Vec3d::UnitZ();
+    if (auto u = m.optional("up")) up = u->vec3();
+    try {
+      T = look_at(eye, at, up);
+    } catch (const std::invalid_argument& e) {
+      target.fail(fmt::format("expected a point different from position_m and not straight along 'up', got {}", target.describe()));
+    }
+  } else {
+    auto t = m.required("translation_m");
+    T.translation() = t.vec3();
+    if (auto rpy = m.optional("rpy_rad")) {
+      T.linear() = rotation_from_rpy(rpy->vec3());
+    } else if (auto q = m.optional("quaternion_wxyz")) {
+      const auto v = q->numbers(4);
+      Eigen::Quaterniond quat(v[0], v[1], v[2], v[3]);
+      const double n = quat.norm();
+      if (std::abs(n - 1.0) > 1e-3) q->fail(fmt::format("expected a unit quaternion, got norm {:.6g}", n));
+      T.linear() = quat.normalized().toRotationMatrix();
+    }
+  }
+  m.finish();
+  return T;
+}
+
+MapReader::MapReader(const YamlValue& value) : value_(value) {
+  if (!value.is_map()) value.fail_expected("a map");
+}
+
+bool MapReader::has(std::string_view key) const {
+  return bool(value_.node()[std::string(key)]);
+}
+
+YamlValue MapReader::required(std::string_view key) {
+  known_.emplace_back(key);
+  const YAML::Node child = value_.node()[std::string(key)];
+  YamlValue v(child, std::make_shared<const std::string>(value_.file()), join_path(value_.path(), key));
+  if (!child) v.fail("missing required key");
+  return v;
+}
+
+std::optional<YamlValue> MapReader::optional(std::string_view key) {
+  known_.emplace_back(key);
+  const YAML::Node child = value_.node()[std::string(key)];
+  if (!child) return std::nullopt;
+  return YamlValue(child, std::make_shared<const std::string>(value_.file()), join_path(value_.path(), key));
+}
+
+void MapReader::finish() const {
+  for (const auto& kv : value_.node()) {
+    const std::string key = kv.first.Scalar();
+    if (std::find(known_.begin(), known_.end(), key) != known_.end()) continue;
+    std::string best;
+    size_t best_d = 1000;
+    for (const auto& k : known_) {
+      const size_t d = edit_distance(key, k);
+      if (d < best_d) best_d = d, best = k;
+    }
+    YamlValue v(kv.second, std::make_shared<const std::string>(value_.file()), join_path(value_.path(), key));
+    if (!best.empty() && best_d <= std::max<size_t>(2, key.size() / 3))
+      v.fail(fmt::format("unknown key (did you mean '{}'?)", best));
+    v.fail("unknown key");
+  }
+}
+
+YamlValue parse_yaml(std::string_view text, std::string_view source_name) {
+  auto file = std::make_shared<const std::string>(source_name);
+  try {
+    return YamlValue(YAML::Load(std::string(text)), file, "");
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(fmt::format("{}:{}:{}: YAML syntax error: {}", source_name, e.mark.line + 1,
+                                  e.mark.column + 1, e.msg));
+  }
+}
+
+YamlValue parse_yaml_file(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw ConfigError(fmt::format("{}: cannot open file", file.string()));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_yaml(ss.str(), file.string());
+}
+
+}  // namespace cellguard

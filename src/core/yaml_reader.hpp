@@ -1,0 +1,85 @@
+#pragma once
+// Strict YAML reading shared by every config format (workcell, scenario, recording).
+// Each value knows its file and key path, so errors read
+//   workcell.yaml: sensors[2].intrinsics.fx: expected a number > 0, got -3
+// and MapReader::finish() rejects unknown keys with a did-you-mean hint.
+#include <yaml-cpp/yaml.h>
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/config_error.hpp"
+#include "core/geometry.hpp"
+
+namespace cellguard {
+
+class YamlValue {
+ public:
+  YamlValue(YAML::Node node, std::shared_ptr<const std::string> file, std::string path);
+
+  const std::string& path() const { return path_; }
+  const std::string& file() const { return *file_; }
+  const YAML::Node& node() const { return node_; }
+  bool is_map() const { return node_.IsMap(); }
+  bool is_sequence() const { return node_.IsSequence(); }
+  bool is_scalar() const { return node_.IsScalar(); }
+
+  // "file: path: message"
+  [[noreturn]] void fail(std::string_view message) const;
+  // "file: path: expected <expected>, got <what this value is>"
+  [[noreturn]] void fail_expected(std::string_view expected) const;
+  std::string describe() const;  // the scalar's text, "a map", "a list", "nothing"
+
+  double number() const;                           // any finite number
+  double positive() const;                         // > 0
+  double non_negative() const;                     // >= 0
+  double number_in(double lo, double hi) const;    // lo <= x <= hi
+  int integer() const;
+  int integer_at_least(int lo) const;
+  bool boolean() const;
+  std::string string() const;                      // a non-empty scalar
+  std::string one_of(const std::vector<std::string>& choices) const;
+  std::vector<double> numbers() const;             // a list of numbers
+  std::vector<double> numbers(size_t n) const;     // exactly n numbers
+  Vec3d vec3() const;
+  std::vector<YamlValue> items() const;            // elements of a list: path[i]
+  // A file path; relative ones resolve against base_dir; "${shared}" expands to shared_dir().
+  std::filesystem::path path_value(const std::filesystem::path& base_dir) const;
+
+  // Pose from {translation_m, rpy_rad} | {translation_m, quaternion_wxyz} |
+  // {position_m, look_at_m[, up]} | {matrix: 4x4 rows}. Rejects non-rigid matrices.
+  Pose3d pose() const;
+
+ private:
+  YAML::Node node_;
+  std::shared_ptr<const std::string> file_;
+  std::string path_;
+};
+
+// Reads a map key by key and remembers what was read; finish() rejects the rest.
+class MapReader {
+ public:
+  explicit MapReader(const YamlValue& value);  // fails unless value is a map
+  YamlValue required(std::string_view key);
+  std::optional<YamlValue> optional(std::string_view key);
+  bool has(std::string_view key) const;
+  void finish() const;  // throws on the first unknown key, with a did-you-mean hint
+  const YamlValue& value() const { return value_; }
+
+ private:
+  YamlValue value_;
+  std::vector<std::string> known_;
+};
+
+// Parses text (syntax errors become ConfigError "file:line:col: ...").
+YamlValue parse_yaml(std::string_view text, std::string_view source_name);
+// Reads and parses a file; a missing file is a ConfigError naming it.
+YamlValue parse_yaml_file(const std::filesystem::path& file);
+
+size_t edit_distance(std::string_view a, std::string_view b);
+
+}  // namespace cellguard
