@@ -1,0 +1,68 @@
+// The CLI's contract: exit 0 on success, 2 on bad input with the message on stderr.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "app/commands.hpp"
+#include "core/workcell_config.hpp"
+
+namespace {
+
+int run(std::vector<std::string> args) {
+  args.insert(args.begin(), "cellguard");
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  return cellguard::app::run_cli(int(argv.size()), argv.data());
+}
+
+std::string write_config(const std::string& name, const std::string& text) {
+  const auto path = std::filesystem::temp_directory_path() / name;
+  std::ofstream(path) << text;
+  return path.string();
+}
+
+}  // namespace
+
+TEST(Cli, ValidateDefaultWorkcellExitsZero) {
+  const std::string path = write_config("cg_default.yaml", std::string(cellguard::default_workcell_yaml()));
+  EXPECT_EQ(run({"validate", path}), 0);
+}
+
+TEST(Cli, ValidateBadConfigsExitTwo) {
+  const std::string good(cellguard::default_workcell_yaml());
+  auto variant = [&](const std::string& from, const std::string& to) {
+    std::string s = good;
+    const auto pos = s.find(from);
+    EXPECT_NE(pos, std::string::npos);
+    s.replace(pos, from.size(), to);
+    return s;
+  };
+  const std::vector<std::string> bad = {
+      variant("voxel_size_m: 0.05", "voxel_size_m: -1"),
+      variant("voxel_size_m: 0.05", "voxel_size_m: 0"),
+      variant("max: [2.0, 2.0, 2.0]", "max: [-3.0, 2.0, 2.0]"),
+      variant("voxel_size_m: 0.05", "voxel_size: 0.05"),
+      variant("fx: 220.0", "fx: abc"),
+      variant("  - id: range_sw", "  - id: range_ne"),
+      variant("urdf: ${shared}/data/robots/ur10e/robot.urdf", "urdf: /no/such/robot.urdf"),
+      variant("{position_m: [1.95, 1.95, 1.98], look_at_m: [0.0, 0.0, 0.5]}",
+              "{matrix: [[1, 1, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]}"),
+      variant("max_speed_m_s: 1.6", "max_speed_m_s: fast"),
+      variant("version: 1", "version: 7"),
+      variant("    modality: range\n", ""),
+      variant("integrator: projective", "integrator: magic"),
+  };
+  for (size_t i = 0; i < bad.size(); ++i)
+    EXPECT_EQ(run({"validate", write_config("cg_bad_" + std::to_string(i) + ".yaml", bad[i])}), 2) << i;
+  EXPECT_EQ(run({"validate", "/nonexistent/workcell.yaml"}), 2);
+}
+
+TEST(Cli, UnknownSubcommandIsBadInput) { EXPECT_EQ(run({"frobnicate"}), 2); }
+
+TEST(Cli, ConfigDumpAndVersionExitZero) {
+  EXPECT_EQ(run({"config", "dump"}), 0);
+  EXPECT_EQ(run({"--version"}), 0);
+}
