@@ -1,0 +1,112 @@
+#include "runtime/frame_check.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <cstring>
+
+namespace cellguard::runtime {
+
+uint64_t depth_fingerprint(const Image<float>& depth) {
+  // Every pixel: noise makes consecutive real frames differ in many pixels, so equality of
+  // the whole image is a reliable sign of a frozen source. FNV-1a over the raw bits.
+  uint64_t h = 1469598103934665603ull;
+  const float* p = depth.data();
+  for (int64_t i = 0; i < depth.size(); ++i) {
+    uint32_t bits;
+    std::memcpy(&bits, p + i, 4);
+    h = (h ^ bits) * 1099511628211ull;
+  }
+  return h;
+}
+
+FrameChecker::FrameChecker(const WorkcellConfig& cfg) : cfg_(cfg), last_(cfg.sensors.size()) {}
+
+namespace {
+
+// Corrupt values (NaN, inf, negative) are a fault; 0 is "no return" and fine.
+bool has_corrupt_depth(const Image<float>& depth) {
+  const float* p = depth.data();
+  bool bad = false;
+  for (int64_t i = 0; i < depth.size(); ++i) bad |= !(p[i] >= 0.0f) || std::isinf(p[i]);
+  return bad;
+}
+
+}  // namespace
+
+void FrameChecker::check(const CycleInput& in, std::vector<char>& usable, std::vector<Fault>& faults) {
+  const size_t n = cfg_.sensors.size();
+  usable.assign(n, 0);
+  for (size_t i = 0; i < n; ++i) {
+    const SensorConfig& sc = cfg_.sensors[i];
+    if (i >= in.sensors.size() || !in.sensors[i].present) {
+      faults.push_back({FaultKind::missing_frame, sc.id, "no frame delivered"});
+      continue;
+    }
+    const DepthFrame& f = in.sensors[i].frame;
+    if (f.depth_m.width() != sc.width_px || f.depth_m.height() != sc.height_px) {
+      faults.push_back({FaultKind::invalid_frame, sc.id,
+                        fmt::format("depth image is {}x{}, expected {}x{}", f.depth_m.width(), f.depth_m.height(),
+                                    sc.width_px, sc.height_px)});
+      continue;
+    }
+    if (!f.intensity.empty() && (f.intensity.width() != sc.width_px || f.intensity.height() != sc.height_px)) {
+      faults.push_back({FaultKind::invalid_frame, sc.id, "intensity image size differs from depth image"});
+      continue;
+    }
+    if (!std::isfinite(f.timestamp_s)) {
+      faults.push_back({FaultKind::invalid_frame, sc.id, "timestamp is not finite"});
+      continue;
+    }
+    if (has_corrupt_depth(f.depth_m)) {
+      faults.push_back({FaultKind::invalid_frame, sc.id, "depth image holds NaN, infinite or negative values"});
+      continue;
+    }
+    const double age_s = in.time_s - f.timestamp_s;
+    if (age_s > cfg_.timing.sync_window_s + 1e-9) {
+      faults.push_back({FaultKind::stale_frame, sc.id,
+                        fmt::format("latest frame is {:.3f} s old (sync window {:.3f} s)", age_s,
+                                    cfg_.timing.sync_window_s)});
+      continue;
+    }
+    if (age_s < -1e-6) {
+      faults.push_back({FaultKind::invalid_frame, sc.id,
+                        fmt::format("frame timestamp {:.3f} s lies in the future of cycle time {:.3f} s",
+                                    f.timestamp_s, in.time_s)});
+      continue;
+    }
+    Last& last = last_[i];
+    const uint64_t hash = depth_fingerprint(f.depth_m);
+    const bool same_frame = last.seen && f.sequence == last.sequence && f.timestamp_s == last.timestamp_s;
+    const bool same_content = last.seen && !same_frame && hash == last.content_hash;
+    last.seen = true;
+    last.sequence = f.sequence;
+    last.timestamp_s = f.timestamp_s;
+    last.content_hash = hash;
+    if (same_content) {
+      faults.push_back({FaultKind::frozen_frame, sc.id, "new frame has exactly the content of the previous one"});
+      continue;
+    }
+    // The same frame seen again by a cycle faster than the sensor is fine while it is fresh.
+    usable[i] = 1;
+  }
+}
+
+std::optional<Fault> check_robot_state(const RobotConfig& robot, int dof, const RobotSample& s, double cycle_time_s,
+                                       double max_age_s) {
+  if (!s.present) return Fault{FaultKind::robot_state, robot.id, "no joint state delivered"};
+  if (int(s.q.size()) != dof || int(s.qd.size()) != dof)
+    return Fault{FaultKind::robot_state, robot.id,
+                 fmt::format("joint state has {} positions and {} velocities, expected {}", s.q.size(), s.qd.size(),
+                             dof)};
+  for (int j = 0; j < dof; ++j)
+    if (!std::isfinite(s.q[size_t(j)]) || !std::isfinite(s.qd[size_t(j)]))
+      return Fault{FaultKind::robot_state, robot.id, fmt::format("joint {} state is not finite", j)};
+  const double age_s = cycle_time_s - s.timestamp_s;
+  if (!(age_s <= max_age_s + 1e-9))
+    return Fault{FaultKind::robot_state, robot.id,
+                 fmt::format("joint state is {:.3f} s old (max {:.3f} s)", age_s, max_age_s)};
+  return std::nullopt;
+}
+
+}  // namespace cellguard::runtime

@@ -1,0 +1,46 @@
+#pragma once
+// The first stage of every cycle: decide which sensor frames and robot states may be used.
+// A frame is fused only if it is present, well-formed, fresh (inside the synchronisation
+// window of the cycle time, paper §III-B) and not a frozen repeat; anything else is a fault
+// whose sensor then contributes nothing, so its space stays unknown and the conservative
+// logic (unknown accessible space is possibly a person) takes over.
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "core/fault.hpp"
+#include "core/workcell_config.hpp"
+#include "sensors/frame_source.hpp"
+
+namespace cellguard::runtime {
+
+// Remembers what each sensor delivered last cycle, to catch frozen (repeated) frames.
+class FrameChecker {
+ public:
+  explicit FrameChecker(const WorkcellConfig& cfg);
+
+  // usable[i] is true when sensor i's frame may be fused this cycle. Faults are appended.
+  void check(const CycleInput& in, std::vector<char>& usable, std::vector<Fault>& faults);
+
+ private:
+  struct Last {
+    bool seen = false;
+    uint64_t sequence = 0;
+    double timestamp_s = 0.0;
+    uint64_t content_hash = 0;
+    int repeats = 0;
+  };
+  const WorkcellConfig& cfg_;
+  std::vector<Last> last_;
+};
+
+// Checks one robot's joint state: present, finite, right size, within limits slack, fresh.
+// Returns the fault, or nothing when the state is usable.
+std::optional<Fault> check_robot_state(const RobotConfig& robot, int dof, const RobotSample& s, double cycle_time_s,
+                                       double max_age_s);
+
+// A cheap content fingerprint of a depth image (sampled), to detect frozen drivers that keep
+// re-sending the same image with fresh timestamps.
+uint64_t depth_fingerprint(const Image<float>& depth);
+
+}  // namespace cellguard::runtime

@@ -1,0 +1,131 @@
+// The synchronisation / validity stage: only fresh, well-formed, non-repeated frames pass.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "core/workcell_config.hpp"
+#include "runtime/frame_check.hpp"
+
+using namespace cellguard;
+using namespace cellguard::runtime;
+
+namespace {
+
+struct Fixture {
+  WorkcellConfig cfg = default_workcell();
+  CycleInput in;
+  std::mt19937 rng{1};
+  Fixture() {
+    in.sensors.resize(cfg.sensors.size());
+    fill(0.5);
+  }
+  void fill(double t) {
+    in.time_s = t;
+    std::uniform_real_distribution<float> d(1.0f, 3.0f);
+    for (size_t i = 0; i < cfg.sensors.size(); ++i) {
+      auto& s = in.sensors[i];
+      s.present = true;
+      s.frame.sensor = int(i);
+      s.frame.timestamp_s = t - 0.01;
+      s.frame.sequence++;
+      s.frame.depth_m = Image<float>(cfg.sensors[i].width_px, cfg.sensors[i].height_px);
+      for (int64_t k = 0; k < s.frame.depth_m.size(); ++k) s.frame.depth_m[k] = d(rng);
+    }
+  }
+};
+
+int usable_count(const std::vector<char>& u) {
+  int n = 0;
+  for (char c : u) n += c;
+  return n;
+}
+
+}  // namespace
+
+TEST(FrameCheck, FreshFramesPass) {
+  Fixture f;
+  FrameChecker checker(f.cfg);
+  std::vector<char> usable;
+  std::vector<Fault> faults;
+  for (int k = 0; k < 5; ++k) {
+    f.fill(0.5 + 0.05 * k);
+    faults.clear();
+    checker.check(f.in, usable, faults);
+    EXPECT_TRUE(faults.empty());
+    EXPECT_EQ(usable_count(usable), 4);
+  }
+}
+
+TEST(FrameCheck, EachKindOfBadFrameIsAFaultOfThatSensorOnly) {
+  struct Case {
+    const char* name;
+    void (*mutate)(CycleInput&);
+    FaultKind kind;
+  };
+  const Case cases[] = {
+      {"missing", [](CycleInput& in) { in.sensors[1].present = false; }, FaultKind::missing_frame},
+      {"stale", [](CycleInput& in) { in.sensors[1].frame.timestamp_s = in.time_s - 0.2; }, FaultKind::stale_frame},
+      {"future", [](CycleInput& in) { in.sensors[1].frame.timestamp_s = in.time_s + 0.2; }, FaultKind::invalid_frame},
+      {"nan", [](CycleInput& in) { in.sensors[1].frame.depth_m[17] = NAN; }, FaultKind::invalid_frame},
+      {"negative", [](CycleInput& in) { in.sensors[1].frame.depth_m[5] = -1.0f; }, FaultKind::invalid_frame},
+      {"wrong_size", [](CycleInput& in) { in.sensors[1].frame.depth_m = Image<float>(10, 10, 1.0f); },
+       FaultKind::invalid_frame},
+  };
+  for (const auto& c : cases) {
+    Fixture f;
+    FrameChecker checker(f.cfg);
+    std::vector<char> usable;
+    std::vector<Fault> faults;
+    c.mutate(f.in);
+    checker.check(f.in, usable, faults);
+    ASSERT_EQ(faults.size(), 1u) << c.name;
+    EXPECT_EQ(faults[0].kind, c.kind) << c.name;
+    EXPECT_EQ(faults[0].source, f.cfg.sensors[1].id) << c.name;
+    EXPECT_FALSE(faults[0].reason.empty());
+    EXPECT_EQ(usable_count(usable), 3) << c.name;
+    EXPECT_FALSE(usable[1]) << c.name;
+  }
+}
+
+TEST(FrameCheck, FrozenContentWithFreshTimestampIsAFault) {
+  Fixture f;
+  FrameChecker checker(f.cfg);
+  std::vector<char> usable;
+  std::vector<Fault> faults;
+  checker.check(f.in, usable, faults);
+  ASSERT_TRUE(faults.empty());
+  // Same image, new sequence number and timestamp: a frozen driver.
+  f.in.time_s += 0.05;
+  for (auto& s : f.in.sensors) {
+    s.frame.timestamp_s += 0.05;
+    s.frame.sequence++;
+  }
+  checker.check(f.in, usable, faults);
+  EXPECT_EQ(faults.size(), 4u);
+  for (const auto& fault : faults) EXPECT_EQ(fault.kind, FaultKind::frozen_frame);
+  // Recovery: fresh content passes again.
+  faults.clear();
+  f.fill(f.in.time_s + 0.05);
+  checker.check(f.in, usable, faults);
+  EXPECT_TRUE(faults.empty());
+}
+
+TEST(FrameCheck, RobotStateChecks) {
+  const WorkcellConfig cfg = default_workcell();
+  RobotSample s;
+  EXPECT_TRUE(check_robot_state(cfg.robots[0], 6, s, 1.0, 0.05).has_value());
+  s.present = true;
+  s.timestamp_s = 0.99;
+  s.q.assign(6, 0.0);
+  s.qd.assign(6, 0.0);
+  EXPECT_FALSE(check_robot_state(cfg.robots[0], 6, s, 1.0, 0.05).has_value());
+  s.qd[3] = NAN;
+  EXPECT_TRUE(check_robot_state(cfg.robots[0], 6, s, 1.0, 0.05).has_value());
+  s.qd[3] = 0;
+  s.timestamp_s = 0.5;
+  EXPECT_TRUE(check_robot_state(cfg.robots[0], 6, s, 1.0, 0.05).has_value());
+  s.timestamp_s = 1.0;
+  s.q.resize(5);
+  EXPECT_TRUE(check_robot_state(cfg.robots[0], 6, s, 1.0, 0.05).has_value());
+}
