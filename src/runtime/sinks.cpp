@@ -1,0 +1,143 @@
+#include "runtime/sinks.hpp"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include "core/config_error.hpp"
+
+namespace cellguard::runtime {
+
+std::string_view to_string(Command c) {
+  switch (c) {
+    case Command::run: return "RUN";
+    case Command::slow: return "SLOW";
+    case Command::halt: return "HALT";
+  }
+  return "?";
+}
+
+std::string format_command(Command c) { return std::string(to_string(c)); }
+
+namespace {
+
+std::ofstream open_or_throw(const std::filesystem::path& file) {
+  std::ofstream out(file);
+  if (!out) throw ConfigError(fmt::format("{}: cannot open for writing", file.string()));
+  return out;
+}
+
+}  // namespace
+
+EventLog::EventLog(const WorkcellConfig& cfg, const std::filesystem::path& file)
+    : cfg_(cfg), out_(open_or_throw(file)), last_(cfg.robots.size(), Command::run), seen_(cfg.robots.size(), false) {}
+
+std::vector<std::string> EventLog::add(const CycleReport& r) {
+  std::vector<std::string> lines;
+  for (size_t i = 0; i < r.robots.size() && i < cfg_.robots.size(); ++i) {
+    const RobotReport& rr = r.robots[i];
+    if (seen_[i] && rr.command == last_[i]) continue;
+    nlohmann::json e = {{"type", "state"},
+                        {"time_s", r.time_s},
+                        {"cycle", r.cycle},
+                        {"robot", cfg_.robots[i].id},
+                        {"from", seen_[i] ? format_command(last_[i]) : "START"},
+                        {"to", format_command(rr.command)},
+                        {"cause", rr.cause},
+                        {"tracks", rr.tracks},
+                        {"unobserved", rr.unobserved},
+                        {"fault", rr.fault}};
+    if (rr.min_separation_m >= 0) e["separation_m"] = rr.min_separation_m;
+    if (rr.has_where) e["where_m"] = {rr.where_m.x(), rr.where_m.y(), rr.where_m.z()};
+    out_ << e.dump() << "\n";
+    lines.push_back(fmt::format("{:8.2f} s  {:<10} {:>4} -> {:<4}  {}", r.time_s, cfg_.robots[i].id,
+                                seen_[i] ? format_command(last_[i]) : "", format_command(rr.command),
+                                rr.cause.empty() ? "clear" : rr.cause));
+    last_[i] = rr.command;
+    seen_[i] = true;
+  }
+  // Faults: an event at onset and one when cleared, not one per cycle.
+  std::map<std::string, double> now;
+  for (const Fault& f : r.faults) {
+    const std::string key = fmt::format("{}/{}", to_string(f.kind), f.source);
+    now[key] = r.time_s;
+    if (active_faults_.count(key)) continue;
+    ++fault_events_;
+    ++by_kind_[std::string(to_string(f.kind))];
+    out_ << nlohmann::json({{"type", "fault"}, {"time_s", r.time_s}, {"cycle", r.cycle},
+                            {"kind", to_string(f.kind)}, {"source", f.source}, {"reason", f.reason}})
+                .dump()
+         << "\n";
+    lines.push_back(fmt::format("{:8.2f} s  FAULT {} {}: {}", r.time_s, to_string(f.kind), f.source, f.reason));
+    active_faults_[key] = r.time_s;
+  }
+  for (auto it = active_faults_.begin(); it != active_faults_.end();) {
+    if (now.count(it->first)) {
+      ++it;
+      continue;
+    }
+    out_ << nlohmann::json({{"type", "fault_cleared"}, {"time_s", r.time_s}, {"cycle", r.cycle}, {"fault", it->first},
+                            {"duration_s", r.time_s - it->second}})
+                .dump()
+         << "\n";
+    lines.push_back(fmt::format("{:8.2f} s  fault cleared: {}", r.time_s, it->first));
+    it = active_faults_.erase(it);
+  }
+  out_.flush();
+  return lines;
+}
+
+CycleCsv::CycleCsv(const WorkcellConfig& cfg, const std::filesystem::path& file) : out_(open_or_throw(file)) {
+  out_ << "cycle,time_s,learning,components,sensors_used,faults";
+  for (const auto& r : cfg.robots) out_ << "," << r.id << "_state," << r.id << "_separation_m";
+  for (int s = 0; s < kStageCount; ++s) out_ << "," << to_string(Stage(s)) << "_ms";
+  out_ << "\n";
+}
+
+void CycleCsv::add(const CycleReport& r) {
+  out_ << fmt::format("{},{:.4f},{},{},{},{}", r.cycle, r.time_s, r.learning ? 1 : 0, r.components, r.sensors_used,
+                      r.faults.size());
+  for (const auto& rr : r.robots)
+    out_ << "," << to_string(rr.command) << ","
+         << (rr.min_separation_m >= 0 ? fmt::format("{:.3f}", rr.min_separation_m) : std::string());
+  for (double ms : r.latency_ms) out_ << fmt::format(",{:.3f}", ms);
+  out_ << "\n";
+}
+
+Console::Console(const WorkcellConfig& cfg, bool quiet) : cfg_(cfg), quiet_(quiet), tty_(isatty(STDOUT_FILENO)) {}
+
+void Console::progress(const CycleReport& r) {
+  if (quiet_) return;
+  // Without a terminal, print a progress line once per simulated second instead.
+  if (!tty_ && r.cycle - last_printed_cycle_ < int(1.0 / cfg_.timing.sensor_period_s + 0.5)) return;
+  std::string states;
+  for (size_t i = 0; i < r.robots.size(); ++i)
+    states += fmt::format(" {}={}", cfg_.robots[i].id, to_string(r.robots[i].command));
+  const std::string text =
+      fmt::format("t={:6.2f} s cycle {:5d}{} people={} latency {:.1f} ms{}", r.time_s, r.cycle, states, r.components,
+                  r.latency_ms[size_t(Stage::total)], r.learning ? " (learning background)" : "");
+  if (tty_) {
+    fmt::print("\r\033[K{}", text);
+    dirty_ = true;
+  } else {
+    fmt::print("{}\n", text);
+  }
+  std::fflush(stdout);
+  last_printed_cycle_ = r.cycle;
+}
+
+void Console::line(const std::string& text) {
+  if (quiet_) return;
+  if (dirty_) fmt::print("\r\033[K");
+  dirty_ = false;
+  fmt::print("{}\n", text);
+  std::fflush(stdout);
+}
+
+void Console::finish() {
+  if (dirty_) fmt::print("\n");
+  dirty_ = false;
+}
+
+}  // namespace cellguard::runtime

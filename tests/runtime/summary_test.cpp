@@ -1,0 +1,68 @@
+// Ground-truth bookkeeping of summary.json: episodes, late halts, misses, false halts.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "runtime/summary.hpp"
+
+using namespace cellguard;
+using namespace cellguard::runtime;
+
+namespace {
+
+CycleReport cycle(int k, Command c) {
+  CycleReport r;
+  r.cycle = k;
+  r.time_s = 0.05 * k;
+  r.robots.resize(1);
+  r.robots[0].command = c;
+  return r;
+}
+
+}  // namespace
+
+TEST(Summary, HaltWithinOneCycleIsNotLateAndMissesCount) {
+  const WorkcellConfig cfg = default_workcell();
+  SummaryBuilder s(cfg, "t");
+  // cycles 0-1 clear, 2-5 violation; HALT from cycle 3 (one cycle late: allowed); person
+  // inside the danger zone at cycle 2 while still running -> one missed violation.
+  const Command cmd[] = {Command::run, Command::run, Command::run, Command::halt, Command::halt, Command::halt,
+                         Command::halt, Command::run};
+  for (int k = 0; k < 8; ++k) {
+    std::vector<RobotTruth> t(1);
+    t[0].violation = k >= 2 && k <= 5;
+    t[0].inside = k == 2;
+    s.add(cycle(k, cmd[k]), &t);
+  }
+  const auto j = nlohmann::json::parse(s.json());
+  EXPECT_EQ(j["ground_truth"]["true_violations"], 4);
+  EXPECT_EQ(j["ground_truth"]["late_halts"], 0);
+  EXPECT_EQ(j["ground_truth"]["max_halt_delay_cycles"], 1);
+  EXPECT_EQ(j["ground_truth"]["missed_violations"], 1);
+  EXPECT_NEAR(j["ground_truth"]["halted_without_true_violation_s"].get<double>(), 0.05, 1e-9);
+  EXPECT_EQ(j["robots"]["ur10e"]["halts"], 1);
+  EXPECT_NEAR(j["robots"]["ur10e"]["halted_s"].get<double>(), 0.2, 1e-9);
+}
+
+TEST(Summary, EpisodeNeverHaltedIsLate) {
+  const WorkcellConfig cfg = default_workcell();
+  SummaryBuilder s(cfg, "t");
+  for (int k = 0; k < 6; ++k) {
+    std::vector<RobotTruth> t(1);
+    t[0].violation = k >= 1 && k <= 3;
+    s.add(cycle(k, k == 3 ? Command::halt : Command::slow), &t);
+  }
+  const auto j = nlohmann::json::parse(s.json());
+  EXPECT_EQ(j["ground_truth"]["late_halts"], 1);
+  EXPECT_EQ(j["ground_truth"]["max_halt_delay_cycles"], 2);
+  EXPECT_EQ(j["robots"]["ur10e"]["slows"], 2);  // slow, then slow again after the halt
+}
+
+TEST(Summary, WithoutTruthGroundTruthIsNull) {
+  const WorkcellConfig cfg = default_workcell();
+  SummaryBuilder s(cfg, "t");
+  s.add(cycle(0, Command::run), nullptr);
+  const auto j = nlohmann::json::parse(s.json());
+  EXPECT_TRUE(j["ground_truth"].is_null());
+  EXPECT_TRUE(j["latency_ms"].contains("total"));
+}
