@@ -1,5 +1,7 @@
 #pragma once
 // A dense 2D image, row-major (u fastest), for depth, intensity, labels and pictures.
+#include <algorithm>
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
