@@ -1,0 +1,120 @@
+#include "background/accessibility.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <deque>
+
+#include "background/internal/bit_rows.hpp"
+
+namespace cellguard::background {
+
+using internal::fill_row;
+
+AccessBuffers::AccessBuffers(const GridGeometry& geometry)
+    : row(size_t((geometry.nx() + 63) / 64), 0ull) {}
+
+void mark_face_layers(std::span<const AccessFace> faces, BitGrid& out) {
+  const GridGeometry& g = out.geometry();
+  const int W = out.words_per_row();
+  const int last_w = (g.nx() - 1) >> 6;
+  const uint64_t last_bit = 1ull << ((g.nx() - 1) & 63);
+  auto fill_row_all = [&](int y, int z) {
+    uint64_t* r = out.row(y, z);
+    for (int w = 0; w < W; ++w) r[w] = out.row_word_mask(w);
+  };
+  for (AccessFace f : faces) {
+    for (int z = 0; z < g.nz(); ++z)
+      for (int y = 0; y < g.ny(); ++y) {
+        switch (f) {
+          case AccessFace::x_min: out.row(y, z)[0] |= 1ull; break;
+          case AccessFace::x_max: out.row(y, z)[last_w] |= last_bit; break;
+          case AccessFace::y_min: if (y == 0) fill_row_all(y, z); break;
+          case AccessFace::y_max: if (y == g.ny() - 1) fill_row_all(y, z); break;
+          case AccessFace::z_max: if (z == g.nz() - 1) fill_row_all(y, z); break;
+        }
+      }
+  }
+}
+
+namespace {
+
+// Grows row (y, z) of `out` from its face neighbours, then fills along x. Returns
+// whether the row changed. Rows of `out` are always closed under the x-fill.
+bool update_row(const BitGrid& passable, BitGrid& out, int y, int z, uint64_t* scratch) {
+  const GridGeometry& g = out.geometry();
+  const int W = out.words_per_row();
+  const uint64_t* p = passable.row(y, z);
+  uint64_t* o = out.row(y, z);
+  const int64_t dy = W, dz = int64_t(W) * g.ny();
+  const bool has_ym = y > 0, has_yp = y + 1 < g.ny(), has_zm = z > 0, has_zp = z + 1 < g.nz();
+  uint64_t fresh = 0;
+  for (int w = 0; w < W; ++w) {
+    uint64_t n = 0;
+    if (has_ym) n |= o[w - dy];
+    if (has_yp) n |= o[w + dy];
+    if (has_zm) n |= o[w - dz];
+    if (has_zp) n |= o[w + dz];
+    scratch[w] = (n & p[w]) | o[w];
+    fresh |= scratch[w] & ~o[w];
+  }
+  if (fresh == 0) return false;
+  fill_row(scratch, p, W);
+  std::copy(scratch, scratch + W, o);
+  return true;
+}
+
+}  // namespace
+
+void accessible_space(const BitGrid& passable, std::span<const AccessFace> faces, AccessBuffers& buffers,
+                      BitGrid& out) {
+  assert(out.geometry() == passable.geometry());
+  assert(int(buffers.row.size()) >= passable.words_per_row());
+  const GridGeometry& g = passable.geometry();
+  const int W = passable.words_per_row();
+  out.clear();
+  mark_face_layers(faces, out);
+  out &= passable;
+  uint64_t* scratch = buffers.row.data();
+  for (int z = 0; z < g.nz(); ++z)
+    for (int y = 0; y < g.ny(); ++y)
+      if (internal::row_any(out.row(y, z), W)) fill_row(out.row(y, z), passable.row(y, z), W);
+
+  buffers.sweeps = 0;
+  bool changed = true;
+  while (changed) {
+    changed = false;
+    for (int z = 0; z < g.nz(); ++z)
+      for (int y = 0; y < g.ny(); ++y) changed |= update_row(passable, out, y, z, scratch);
+    for (int z = g.nz() - 1; z >= 0; --z)
+      for (int y = g.ny() - 1; y >= 0; --y) changed |= update_row(passable, out, y, z, scratch);
+    ++buffers.sweeps;
+  }
+}
+
+void accessible_space_reference(const BitGrid& passable, std::span<const AccessFace> faces, BitGrid& out) {
+  const GridGeometry& g = passable.geometry();
+  out = BitGrid(g);
+  BitGrid seeds(g);
+  mark_face_layers(faces, seeds);
+  std::deque<Vec3i> queue;
+  seeds.for_each_set([&](int x, int y, int z) {
+    if (passable.test(x, y, z)) {
+      out.set(x, y, z);
+      queue.emplace_back(x, y, z);
+    }
+  });
+  static const int kSteps[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  while (!queue.empty()) {
+    const Vec3i v = queue.front();
+    queue.pop_front();
+    for (const auto& s : kSteps) {
+      const Vec3i n(v.x() + s[0], v.y() + s[1], v.z() + s[2]);
+      if (g.contains(n) && passable.test(n) && !out.test(n)) {
+        out.set(n);
+        queue.push_back(n);
+      }
+    }
+  }
+}
+
+}  // namespace cellguard::background

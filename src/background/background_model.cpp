@@ -1,0 +1,87 @@
+#include "background/background_model.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "background/accessibility.hpp"
+#include "background/dilation.hpp"
+
+namespace cellguard::background {
+
+BackgroundModel::BackgroundModel(BitGrid static_occupied, BitGrid inaccessible_unknown,
+                                 std::vector<AccessFace> access_faces, uint64_t config_hash, int learned_frames)
+    : static_occupied_(std::move(static_occupied)),
+      inaccessible_unknown_(std::move(inaccessible_unknown)),
+      background_(static_occupied_),
+      access_faces_(std::move(access_faces)),
+      config_hash_(config_hash),
+      learned_frames_(learned_frames) {
+  if (inaccessible_unknown_.geometry() != static_occupied_.geometry())
+    throw std::invalid_argument("BackgroundModel: the two grids have different geometries");
+  background_ |= inaccessible_unknown_;
+}
+
+void BackgroundModel::absorb(const BitGrid& voxels) {
+  static_occupied_ |= voxels;
+  background_ |= voxels;
+}
+
+bool BackgroundModel::operator==(const BackgroundModel& o) const {
+  return static_occupied_ == o.static_occupied_ && inaccessible_unknown_ == o.inaccessible_unknown_ &&
+         access_faces_ == o.access_faces_ && config_hash_ == o.config_hash_ &&
+         learned_frames_ == o.learned_frames_;
+}
+
+BackgroundLearner::BackgroundLearner(const WorkcellConfig& cfg, LearnOptions options)
+    : geometry_(cfg.grid()),
+      access_faces_(cfg.access_faces),
+      config_hash_(cfg.content_hash),
+      exclusion_margin_m_(cfg.background.robot_exclusion_margin_m),
+      options_(options),
+      occupied_count_(geometry_, 0),
+      free_count_(geometry_, 0) {}
+
+void BackgroundLearner::add_frame(const BitGrid& occupied, const BitGrid& free) {
+  if (occupied.geometry() != geometry_ || free.geometry() != geometry_)
+    throw std::invalid_argument("BackgroundLearner::add_frame: grid geometry differs from the workcell's");
+  if (frames_ == 0xffff) throw std::length_error("BackgroundLearner: more than 65535 learning frames");
+  occupied.for_each_set([&](int x, int y, int z) { ++occupied_count_.at(x, y, z); });
+  free.for_each_set([&](int x, int y, int z) { ++free_count_.at(x, y, z); });
+  ++frames_;
+}
+
+BackgroundModel BackgroundLearner::finish(const BitGrid& robots_posed) const {
+  if (frames_ == 0) throw std::logic_error("BackgroundLearner::finish: no learning frame was added");
+  if (robots_posed.geometry() != geometry_)
+    throw std::invalid_argument("BackgroundLearner::finish: robot grid geometry differs from the workcell's");
+  BitGrid exclusion(geometry_);
+  BallDilator(geometry_, exclusion_margin_m_).apply(robots_posed, exclusion);
+
+  const int occ_min = std::max(1, int(std::ceil(options_.occupied_fraction * frames_ - 1e-9)));
+  const int free_min = std::max(1, int(std::ceil(options_.free_fraction * frames_ - 1e-9)));
+  BitGrid static_occupied(geometry_), mostly_free(geometry_);
+  for (int z = 0; z < geometry_.nz(); ++z)
+    for (int y = 0; y < geometry_.ny(); ++y)
+      for (int x = 0; x < geometry_.nx(); ++x) {
+        if (occupied_count_.at(x, y, z) >= occ_min) static_occupied.set(x, y, z);
+        else if (free_count_.at(x, y, z) >= free_min) mostly_free.set(x, y, z);
+      }
+  static_occupied.and_not(exclusion);
+
+  // Inaccessible unknown: not reachable through non-static-occupied voxels. The exclusion
+  // zone is passable (the robot will move away), so the robot's own inside and its
+  // shadows are reachable and never become background.
+  BitGrid passable(static_occupied);
+  passable.invert();
+  BitGrid accessible(geometry_);
+  AccessBuffers buffers(geometry_);
+  accessible_space(passable, access_faces_, buffers, accessible);
+  BitGrid inaccessible_unknown(passable);  // non-occupied ...
+  inaccessible_unknown.and_not(accessible);    // ... unreachable ...
+  inaccessible_unknown.and_not(mostly_free);   // ... and not observed free
+  inaccessible_unknown.and_not(exclusion);
+  return BackgroundModel(std::move(static_occupied), std::move(inaccessible_unknown), access_faces_,
+                         config_hash_, frames_);
+}
+
+}  // namespace cellguard::background

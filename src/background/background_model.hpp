@@ -1,0 +1,96 @@
+#pragma once
+// The learned background (paper §III-D): what is static and will not move. Learned once
+// at start-up from fused frames with no people present and every robot at a known pose;
+// then const for the whole run (the optional moving background, absorb(), is the one
+// exception and is off unless background.allow_absorb is set).
+//
+// background = static_occupied ∪ inaccessible_unknown, where
+//   static_occupied      voxels occupied in at least occupied_fraction of the learning
+//                        frames, outside the robots' learning-pose exclusion zone;
+//   inaccessible_unknown voxels not occupied, not mostly free during learning, and not
+//                        reachable from an access face without crossing static_occupied
+//                        (the inside of a closed box or a closed pedestal).
+// The robots' exclusion zone (posed occupancy dilated by robot_exclusion_margin_m) is
+// never background: a robot moves, and a person may later stand where it stood.
+#include <cstdint>
+#include <filesystem>
+#include <vector>
+
+#include "core/bit_grid.hpp"
+#include "core/grid.hpp"
+#include "core/workcell_config.hpp"
+
+namespace cellguard::background {
+
+class BackgroundModel {
+ public:
+  BackgroundModel() = default;
+  BackgroundModel(BitGrid static_occupied, BitGrid inaccessible_unknown, std::vector<AccessFace> access_faces,
+                  uint64_t config_hash, int learned_frames);
+
+  const GridGeometry& geometry() const { return background_.geometry(); }
+  const BitGrid& background() const { return background_; }
+  const BitGrid& static_occupied() const { return static_occupied_; }
+  const BitGrid& inaccessible_unknown() const { return inaccessible_unknown_; }
+  const std::vector<AccessFace>& access_faces() const { return access_faces_; }
+  uint64_t config_hash() const { return config_hash_; }
+  int learned_frames() const { return learned_frames_; }
+
+  // Moving background (optional): adds voxels to static_occupied. Only BackgroundAbsorber
+  // calls this, and only when background.allow_absorb is true.
+  void absorb(const BitGrid& voxels);
+
+  // Versioned binary file (docs/background.md): grid geometry, access faces, config hash,
+  // both grids, checksum. save() throws ConfigError when the file cannot be written.
+  void save(const std::filesystem::path& file) const;
+  // Throws ConfigError naming the file and what mismatched: not a background file,
+  // unsupported version, truncated/corrupt, grid geometry, access faces or workcell config
+  // hash different from `cfg` (the workcell changed since learning: learn again).
+  static BackgroundModel load(const std::filesystem::path& file, const WorkcellConfig& cfg);
+
+  bool operator==(const BackgroundModel& o) const;
+
+ private:
+  BitGrid static_occupied_;
+  BitGrid inaccessible_unknown_;
+  BitGrid background_;
+  std::vector<AccessFace> access_faces_;
+  uint64_t config_hash_ = 0;
+  int learned_frames_ = 0;
+};
+
+struct LearnOptions {
+  // A voxel occupied in at least this share of the learning frames is static background.
+  // Half: sensor noise flickers a surface voxel between occupied and unknown; a voxel
+  // that is occupied half the time with nobody present is structure, not a person.
+  double occupied_fraction = 0.5;
+  // A voxel free in at least this share of the frames counts as observed free (not unknown).
+  double free_fraction = 0.5;
+};
+
+// Accumulates learning frames; finish() builds the model. Start-up only (allocates).
+class BackgroundLearner {
+ public:
+  explicit BackgroundLearner(const WorkcellConfig& cfg, LearnOptions options = {});
+
+  const GridGeometry& geometry() const { return geometry_; }
+  // One fused frame, classified (occupied and free; everything else is unknown).
+  void add_frame(const BitGrid& occupied, const BitGrid& free);
+  int frames() const { return frames_; }
+  // robots_posed: union of every robot's posed occupancy (with tools) at its learning
+  // pose; it is dilated by background.robot_exclusion_margin_m and excluded. Throws
+  // std::logic_error when no frame was added.
+  BackgroundModel finish(const BitGrid& robots_posed) const;
+
+ private:
+  GridGeometry geometry_;
+  std::vector<AccessFace> access_faces_;
+  uint64_t config_hash_ = 0;
+  double exclusion_margin_m_ = 0.0;
+  LearnOptions options_;
+  Grid<uint16_t> occupied_count_;
+  Grid<uint16_t> free_count_;
+  int frames_ = 0;
+};
+
+}  // namespace cellguard::background

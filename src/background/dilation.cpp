@@ -1,0 +1,129 @@
+#include "background/dilation.hpp"
+
+#include <cassert>
+#include <cmath>
+
+#include "background/internal/bit_rows.hpp"
+
+namespace cellguard::background {
+
+using internal::dilate_row_x;
+using internal::row_any;
+
+namespace {
+// Largest integer offset n with n^2 <= r2 (r2 in voxel units squared), robust to rounding.
+int max_offset(double r2) {
+  if (r2 < 0) return -1;
+  int n = int(std::floor(std::sqrt(r2)));
+  while (double(n + 1) * (n + 1) <= r2) ++n;
+  while (n > 0 && double(n) * n > r2) --n;
+  return n;
+}
+// Squared radius in voxels, nudged by a relative epsilon so that a margin that is an
+// exact multiple of the voxel size (0.1 m / 0.05 m) includes that offset.
+double radius2_vox(double radius_m, double voxel_m) {
+  const double r = radius_m / voxel_m;
+  return r * r * (1.0 + 1e-9);
+}
+}  // namespace
+
+BallDilator::BallDilator(const GridGeometry& geometry, double radius_m)
+    : geometry_(geometry), radius_m_(radius_m) {
+  const double r2 = radius2_vox(radius_m, geometry.voxel_size_m());
+  k_ = std::max(0, max_offset(r2));
+  for (int dz = -k_; dz <= k_; ++dz)
+    for (int dy = -k_; dy <= k_; ++dy) {
+      const int hw = max_offset(r2 - double(dy) * dy - double(dz) * dz);
+      if (hw >= 0) offsets_.push_back({dy, dz, hw});
+    }
+  xrows_.assign(size_t(k_ + 1) * size_t((geometry.nx() + 63) / 64), 0ull);
+}
+
+void BallDilator::apply(const BitGrid& src, BitGrid& out) {
+  assert(src.geometry() == geometry_ && out.geometry() == geometry_ && &src != &out);
+  const int W = src.words_per_row();
+  const uint64_t last_mask = src.row_word_mask(W - 1);
+  const int ny = geometry_.ny(), nz = geometry_.nz();
+  out.clear();
+  for (int z = 0; z < nz; ++z)
+    for (int y = 0; y < ny; ++y) {
+      const uint64_t* s = src.row(y, z);
+      if (!row_any(s, W)) continue;
+      // xrows_[j] = s dilated by j along x, grown one step at a time.
+      for (int w = 0; w < W; ++w) xrows_[size_t(w)] = s[w];
+      for (int j = 1; j <= k_; ++j)
+        dilate_row_x(&xrows_[size_t(j) * W], &xrows_[size_t(j - 1) * W], W, 1, last_mask);
+      for (const Offset& o : offsets_) {
+        const int ty = y + o.dy, tz = z + o.dz;
+        if (unsigned(ty) >= unsigned(ny) || unsigned(tz) >= unsigned(nz)) continue;
+        uint64_t* t = out.row(ty, tz);
+        const uint64_t* xr = &xrows_[size_t(o.half_width_x) * W];
+        for (int w = 0; w < W; ++w) t[w] |= xr[w];
+      }
+    }
+}
+
+void dilate_ball_reference(const BitGrid& src, double radius_m, BitGrid& out) {
+  const GridGeometry& g = src.geometry();
+  out = BitGrid(g);
+  const double r2 = radius2_vox(radius_m, g.voxel_size_m());
+  const int k = std::max(0, max_offset(r2));
+  src.for_each_set([&](int x, int y, int z) {
+    for (int dz = -k; dz <= k; ++dz)
+      for (int dy = -k; dy <= k; ++dy)
+        for (int dx = -k; dx <= k; ++dx)
+          if (double(dx) * dx + double(dy) * dy + double(dz) * dz <= r2)
+            out.set_if_inside(Vec3i(x + dx, y + dy, z + dz));
+  });
+}
+
+void dilate_cube(const BitGrid& src, int k, BitGrid& tmp, BitGrid& out) {
+  assert(&src != &out && &tmp != &out && &tmp != &src);
+  const GridGeometry& g = src.geometry();
+  const int W = src.words_per_row();
+  const uint64_t last_mask = src.row_word_mask(W - 1);
+  const int ny = g.ny(), nz = g.nz();
+  if (k <= 0) {
+    out.copy_from(src);
+    return;
+  }
+  // x: per row, into out.
+  for (int z = 0; z < nz; ++z)
+    for (int y = 0; y < ny; ++y) {
+      const uint64_t* s = src.row(y, z);
+      uint64_t* o = out.row(y, z);
+      if (row_any(s, W)) dilate_row_x(o, s, W, k, last_mask);
+      else for (int w = 0; w < W; ++w) o[w] = 0;
+    }
+  // y: out -> tmp, OR over the window [y-k, y+k] inside each z-slice.
+  for (int z = 0; z < nz; ++z)
+    for (int y = 0; y < ny; ++y) {
+      uint64_t* t = tmp.row(y, z);
+      for (int w = 0; w < W; ++w) t[w] = 0;
+      for (int yy = std::max(0, y - k); yy <= std::min(ny - 1, y + k); ++yy) {
+        const uint64_t* o = out.row(yy, z);
+        for (int w = 0; w < W; ++w) t[w] |= o[w];
+      }
+    }
+  // z: tmp -> out.
+  for (int z = 0; z < nz; ++z)
+    for (int y = 0; y < ny; ++y) {
+      uint64_t* o = out.row(y, z);
+      for (int w = 0; w < W; ++w) o[w] = 0;
+      for (int zz = std::max(0, z - k); zz <= std::min(nz - 1, z + k); ++zz) {
+        const uint64_t* t = tmp.row(y, zz);
+        for (int w = 0; w < W; ++w) o[w] |= t[w];
+      }
+    }
+}
+
+void dilate_cube_reference(const BitGrid& src, int k, BitGrid& out) {
+  out = BitGrid(src.geometry());
+  src.for_each_set([&](int x, int y, int z) {
+    for (int dz = -k; dz <= k; ++dz)
+      for (int dy = -k; dy <= k; ++dy)
+        for (int dx = -k; dx <= k; ++dx) out.set_if_inside(Vec3i(x + dx, y + dy, z + dz));
+  });
+}
+
+}  // namespace cellguard::background

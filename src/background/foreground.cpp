@@ -1,0 +1,31 @@
+#include "background/foreground.hpp"
+
+#include <cassert>
+
+namespace cellguard::background {
+
+void compute_foreground(const BackgroundModel& model, const BitGrid& occupied, const BitGrid& unknown,
+                        const BitGrid& robot_removal_mask, ForegroundBuffers& buffers, Foreground& out) {
+  const BitGrid& bg = model.background();
+  assert(occupied.geometry() == bg.geometry() && unknown.geometry() == bg.geometry() &&
+         robot_removal_mask.geometry() == bg.geometry());
+  // Passable: neither occupied now nor background. Occupied voxels (people, the robot,
+  // new objects) block: a person cannot walk through them.
+  buffers.passable.copy_from(occupied);
+  buffers.passable |= bg;
+  buffers.passable.invert();
+  accessible_space(buffers.passable, model.access_faces(), buffers.access, buffers.accessible);
+
+  out.observed.copy_from(occupied);
+  out.observed.and_not(bg);
+  out.observed.and_not(robot_removal_mask);
+
+  out.unobserved.copy_from(unknown);
+  out.unobserved &= buffers.accessible;  // accessible ⊆ ¬background
+  out.unobserved.and_not(robot_removal_mask);
+
+  out.all.copy_from(out.observed);
+  out.all |= out.unobserved;
+}
+
+}  // namespace cellguard::background

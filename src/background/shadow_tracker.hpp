@@ -1,0 +1,87 @@
+#pragma once
+// Robot self-occlusion: temporal reasoning about where a person can possibly be.
+//
+// The moving robot hides space from the sensors; that space is unknown and accessible,
+// so the paper's foreground alone would halt the robot because of its own shadow. A
+// person cannot teleport, though: in dt seconds every point of a body moves at most
+// v_max * dt (people.max_speed_m_s, the same bound the safety zones use). The tracker
+// keeps the set P_t of voxels that may hold (part of) a person:
+//
+//   P_0 = accessible unknown ∪ observed foreground          (first cycle: trust nothing)
+//   P_t = ( cube(P_{t-1} ∪ access-face layers, k_t) ∪ observed foreground_t )
+//         ∧ ¬free_t ∧ ¬background ∧ ¬robot_mask_t,            k_t = ceil(v_max dt / voxel)
+//   unobserved foreground_t = P_t ∧ unknown_t
+//
+// A voxel observed free now holds nobody. A voxel not within k_t voxels (per axis) of a
+// possible person one cycle ago cannot hold a person now: a point moving at most
+// v_max dt stays within ceil(v_max dt / voxel) voxel indices along each axis. The outside
+// beyond an access face is always possibly a person (anyone may walk in). So a shadow
+// the robot casts on space that was seen free, away from every possible person, is not
+// foreground; a person who walks into the shadow was observed (or possible) one cycle
+// before within reach, so the shadow voxels they can reach stay foreground, and they stay
+// in P for as long as those voxels are not seen free. The space behind a screen is never
+// seen free, so it stays possible from start-up on.
+//
+// Two conventions are inherited from robot removal: voxels in the robot removal mask are
+// the robot, not a person (as in the paper), so P does not spread through the robot; a
+// person whose body reaches into the mask is observed or possible right next to the
+// robot, where the safety stage halts the robot anyway.
+//
+// Optional pruning (on by default): a connected component (26-connectivity) of P that
+// touches the robot mask's one-voxel shell, contains no observed foreground voxel and has
+// fewer than N_p (people.min_blob_voxels) voxels is dropped. The people stage discards
+// such a blob as too small to be a person in this cycle anyway; dropping it also keeps a
+// shadow too small to hide a person from following the robot forever. Sound under the
+// paper's own assumption that a person is never fewer than N_p voxels.
+#include <cstdint>
+#include <vector>
+
+#include "background/dilation.hpp"
+#include "background/foreground.hpp"
+
+namespace cellguard::background {
+
+struct ShadowTrackerOptions {
+  double max_speed_m_s = 1.6;  // people.max_speed_m_s (ISO 13855)
+  int min_person_voxels = 10;  // N_p, people.min_blob_voxels
+  bool prune_small_shadows = true;
+};
+
+class ShadowTracker {
+ public:
+  ShadowTracker() = default;
+  explicit ShadowTracker(const WorkcellConfig& cfg);
+  ShadowTracker(const GridGeometry& geometry, ShadowTrackerOptions options);
+
+  // Forget the history: the next update starts again from "every accessible unknown
+  // voxel is possibly a person" (after a fault, a gap in the data, or at start-up).
+  void reset() { initialized_ = false; }
+  bool initialized() const { return initialized_; }
+
+  // One cycle. dt_s: time since the previous update; a non-finite or negative dt resets.
+  // Grids share the tracker's geometry; unknown = ¬occupied ∧ ¬free. No allocation.
+  void update(const BackgroundModel& model, const BitGrid& occupied, const BitGrid& free, const BitGrid& unknown,
+              const BitGrid& robot_removal_mask, double dt_s, Foreground& out);
+
+  const BitGrid& possible_people() const { return possible_; }
+  // The paper's foreground of the last update, without temporal reasoning (diagnostics).
+  const Foreground& untracked() const { return raw_; }
+  int last_dilation_vox() const { return last_k_; }
+  int64_t last_pruned_voxels() const { return last_pruned_; }
+
+ private:
+  void prune(const BitGrid& robot_removal_mask, const BitGrid& observed);
+
+  GridGeometry geometry_;
+  ShadowTrackerOptions options_;
+  bool initialized_ = false;
+  int last_k_ = 0;
+  int64_t last_pruned_ = 0;
+  BitGrid possible_, scratch_a_, scratch_b_, seen_;
+  Foreground raw_;
+  ForegroundBuffers fg_buffers_;
+  BallDilator shell_dilator_;
+  std::vector<int64_t> component_;  // BFS list, capacity N_p
+};
+
+}  // namespace cellguard::background
