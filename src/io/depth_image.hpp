@@ -8,7 +8,7 @@
 
 #include "core/image.hpp"
 
-namespace cellguard {
+namespace cellguard::io {
 
 inline constexpr double k_units_per_m_mm = 1000.0;
 inline constexpr double k_units_per_m_tum = 5000.0;
@@ -20,6 +20,11 @@ void depth_from_raw(const Image<uint16_t>& raw, double units_per_m, Image<float>
 // near obstacle or as a plausible depth.
 void depth_to_mm(const Image<float>& depth_m, Image<uint16_t>& raw_mm);
 
+// What writing depth_m as millimetres and reading it back yields (whole millimetres, invalid
+// -> 0), bit-identical to RecordingSource's output for that frame: a live run that must match
+// its replay exactly fuses this instead of the raw float depth. out_m may alias depth_m.
+void quantize_depth_mm(const Image<float>& depth_m, Image<float>& out_m);
+
 // Reads a 16-bit PNG, TIFF or PGM; ConfigError naming the file when it is missing,
 // undecodable, not 16-bit single-channel, or units_per_m is not > 0.
 Image<float> read_depth_image(const std::filesystem::path& file, double units_per_m);
@@ -28,4 +33,4 @@ void read_depth_image(const std::filesystem::path& file, double units_per_m, Ima
 // Writes 16-bit PNG in millimetres (depth_to_mm).
 void write_depth_png_mm(const std::filesystem::path& file, const Image<float>& depth_m);
 
-}  // namespace cellguard
+}  // namespace cellguard::io

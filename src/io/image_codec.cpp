@@ -12,7 +12,7 @@
 #include "io/image_read.hpp"
 #include "io/image_write.hpp"
 
-namespace cellguard {
+namespace cellguard::io {
 
 namespace {
 
@@ -119,4 +119,4 @@ void write_png(const std::filesystem::path& file, const Image<uint16_t>& image) 
   encode(file, wrap(image, CV_16UC1));
 }
 
-}  // namespace cellguard
+}  // namespace cellguard::io

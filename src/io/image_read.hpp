@@ -8,7 +8,7 @@
 
 #include "core/image.hpp"
 
-namespace cellguard {
+namespace cellguard::io {
 
 // A 16-bit single-channel image: PNG, TIFF or PGM (P5, maxval > 255).
 Image<uint16_t> read_u16_image(const std::filesystem::path& file);
@@ -27,4 +27,4 @@ struct PngHeader {
 };
 std::optional<PngHeader> read_png_header(const std::filesystem::path& file);
 
-}  // namespace cellguard
+}  // namespace cellguard::io

@@ -6,10 +6,10 @@
 
 #include "core/image.hpp"
 
-namespace cellguard {
+namespace cellguard::io {
 
 void write_png(const std::filesystem::path& file, const Image<Rgb8>& image);     // 8-bit RGB
 void write_png(const std::filesystem::path& file, const Image<uint8_t>& image);  // 8-bit grey
 void write_png(const std::filesystem::path& file, const Image<uint16_t>& image); // 16-bit grey
 
-}  // namespace cellguard
+}  // namespace cellguard::io

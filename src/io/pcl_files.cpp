@@ -12,7 +12,7 @@
 
 #include "core/config_error.hpp"
 
-namespace cellguard {
+namespace cellguard::io {
 
 namespace {
 
@@ -242,4 +242,4 @@ DepthCameraModel read_openni_depth_xml(const std::filesystem::path& file) {
   return m;
 }
 
-}  // namespace cellguard
+}  // namespace cellguard::io

@@ -8,7 +8,7 @@
 #include "core/geometry.hpp"
 #include "core/workcell_config.hpp"
 
-namespace cellguard {
+namespace cellguard::io {
 
 // x, y, z of every point of a PCD v0.7 file (DATA ascii, binary or binary_compressed),
 // row-major like the image for organized clouds; invalid points stay NaN.
@@ -30,4 +30,4 @@ struct DepthCameraModel {
 };
 DepthCameraModel read_openni_depth_xml(const std::filesystem::path& file);
 
-}  // namespace cellguard
+}  // namespace cellguard::io

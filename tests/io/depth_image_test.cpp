@@ -15,7 +15,7 @@
 #include "io/pcl_files.hpp"
 #include "io_test_util.hpp"
 
-namespace cellguard {
+namespace cellguard::io {
 namespace {
 
 namespace fs = std::filesystem;
@@ -225,4 +225,4 @@ TEST(Pcd, CorruptFilesAreConfigErrors) {
 }
 
 }  // namespace
-}  // namespace cellguard
+}  // namespace cellguard::io
