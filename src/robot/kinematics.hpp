@@ -1,5 +1,6 @@
 #pragma once
 // Forward kinematics into caller-owned per-cycle buffers (RobotData).
+#include <array>
 #include <span>
 #include <vector>
 
@@ -23,17 +24,22 @@ struct RobotData {
   std::vector<double> joint_q;          // per moving joint (mimics resolved)
   std::vector<char> tool_attached;      // per tool; all configured tools start attached
 
-  // Scratch for the sweeps (danger_zone.cpp); sized for the model at construction.
+  // Scratch for the sweeps (danger_zone.cpp), sized once for the model. The sweep grids
+  // cover the robot's reach (not clipped to the workcell: a link may swing out and back)
+  // on the fused grid's lattice, at model resolution (half the fused voxel).
   std::vector<JointInterval> joint_interval;  // per moving joint
-  std::vector<BitGrid> link_acc;        // per link: union of the swept children (model res)
-  std::vector<int> acc_box;             // per link: dirty box x0 y0 z0 x1 y1 z1 (cells)
-  BitGrid hits;                         // model res: cells holding a sample
-  BitGrid tmp;                          // model res scratch for dilation
-  BitGrid coarse;                       // fused-res robot-local grid (zone before fill)
-  BitGrid outside;                      // fused-res robot-local flood-fill result
-  std::vector<int64_t> queue;           // flood fill queue
-  std::vector<Eigen::Matrix<float, 3, 4>> sample_T;  // per sample affine (world)
-  std::vector<Vec3f> points;            // stage input points (world)
+  std::vector<double> joint_travel;           // per moving joint: path length bound (stopping_distance)
+  GridGeometry model_geometry;                // reach box, model cells
+  GridGeometry coarse_geometry;               // reach box, fused voxels
+  Vec3i coarse_offset = Vec3i::Zero();        // fused-grid index of coarse voxel (0,0,0)
+  std::vector<BitGrid> slots;                 // accumulators of swept children, reused
+  std::vector<int> slot_of_link;              // per link: its accumulator slot, -1 if none
+  std::vector<std::array<int, 6>> slot_box;   // per slot: dirty cells x0 y0 z0 x1 y1 z1
+  BitGrid hits;                               // model res: cells holding a sample
+  BitGrid tmp;                                // model res: dilation scratch
+  BitGrid coarse;                             // fused res: zone before the cavity fill
+  BitGrid outside;                            // fused res: flood-fill scratch
+  std::vector<Eigen::Matrix<float, 3, 4>> sample_T;  // per sample: world affine
 };
 
 // Fills data.T_world_link (world includes the model's base pose) and data.joint_q.

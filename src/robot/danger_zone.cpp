@@ -1,0 +1,333 @@
+#include "robot/danger_zone.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "robot/internal/bit_ops.hpp"
+
+namespace cellguard {
+
+using robot_internal::Box;
+
+JointInterval reachable_interval(double q0, double qd0, double max_velocity, double max_accel,
+                                 double lower, double upper, double horizon_s) {
+  const double v = std::max(max_velocity, std::abs(qd0));
+  const double a = max_accel, T = std::max(horizon_s, 0.0);
+  // Highest position at time t: full acceleration until the speed limit, then cruise.
+  // It is convex in t, so its maximum over [0, T] is at t = 0 or t = T.
+  auto extreme = [&](double v0) {
+    const double t1 = (v - v0) / a;
+    if (T <= t1) return v0 * T + 0.5 * a * T * T;
+    return v0 * t1 + 0.5 * a * t1 * t1 + v * (T - t1);
+  };
+  const double up = q0 + std::max(0.0, extreme(qd0));
+  const double down = q0 - std::max(0.0, extreme(-qd0));
+  // The robot never leaves its limits (a measured q0 outside them widens them).
+  return {std::max(down, std::min(lower, q0)), std::min(up, std::max(upper, q0))};
+}
+
+void joint_intervals(const RobotModel& model, std::span<const double> q, std::span<const double> qd,
+                     double horizon_s, RobotData& data) {
+  const auto& joints = model.joints();
+  for (size_t i = 0; i < joints.size(); ++i) {
+    const Joint& j = joints[i];
+    const Joint& d = j.is_mimic ? joints[size_t(model.dof_joints()[size_t(j.q_index)])] : j;
+    const size_t k = size_t(j.q_index);
+    const JointInterval r =
+        reachable_interval(q[k], qd[k], d.max_velocity, d.max_accel, d.lower, d.upper, horizon_s);
+    const double a = j.value(r.lo), b = j.value(r.hi);
+    data.joint_interval[i] = {std::min(a, b), std::max(a, b)};
+  }
+}
+
+namespace {
+
+// A quarter model cell between samples: with the cloud radius (half a cell diagonal,
+// 0.866 c) the error ball stays below one cell (0.991 c), so a sample's cell dilated by
+// its 26 neighbours covers everything the continuous motion can touch.
+constexpr double kStepFraction = 0.25;
+constexpr double kEpsilon_m = 2e-5;
+
+struct Stage {
+  bool prismatic = false;
+  Vec3d u = Vec3d::UnitZ();  // world axis
+  Vec3d a = Vec3d::Zero();   // world point on the axis
+  double d0 = 0, width = 0;  // motion range relative to the current pose
+  int n = 0;                 // samples 0..n
+  double step_m = 0;         // max allowed point motion between samples
+  double dmax = 0;
+};
+
+double axis_distance(const Stage& s, const Vec3d& p) {
+  return s.prismatic ? 1.0 : (p - s.a).cross(s.u).norm();
+}
+
+void make_samples(const Stage& s, const GridGeometry& mg, RobotData& d) {
+  const double inv_c = 1.0 / mg.voxel_size_m();
+  for (int i = 0; i <= s.n; ++i) {
+    const double th = s.d0 + (s.n ? s.width * i / s.n : 0.0);
+    Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+    Vec3d t = s.u * th;
+    if (!s.prismatic) {
+      R = Eigen::AngleAxisd(th, s.u).toRotationMatrix();
+      t = s.a - R * s.a;
+    }
+    Eigen::Matrix<float, 3, 4> M;
+    M.leftCols<3>() = (R * inv_c).cast<float>();
+    M.col(3) = ((t - mg.origin_m()) * inv_c).cast<float>();
+    d.sample_T[size_t(i)] = M;
+  }
+}
+
+class Sweeper {
+ public:
+  Sweeper(const RobotModel& m, RobotData& d) : m_(m), d_(d), g_(d.model_geometry) {}
+
+  void set_stage(const Stage& s) {
+    s_ = s;
+    make_samples(s_, g_, d_);
+    // Distance a point at distance 1 m from the axis moves per sample index.
+    per_index_ = s_.n ? s_.width / s_.n : 0.0;
+  }
+
+  void sweep(const Vec3f& p_world) {
+    int stride = s_.n;
+    if (!s_.prismatic && s_.n > 0) {
+      const double move = axis_distance(s_, p_world.cast<double>()) * per_index_;
+      if (move > 0) {
+        const double ratio = s_.step_m / move;
+        stride = ratio >= s_.n ? s_.n : int(std::bit_floor(unsigned(std::max(ratio, 1.0))));
+      }
+    } else if (s_.prismatic) {
+      stride = 1;
+    }
+    if (stride < 1) stride = 1;
+    for (int i = 0; i < s_.n; i += stride) hit(i, p_world);
+    hit(s_.n, p_world);
+  }
+
+  Box hit_box = robot_internal::empty_box();
+  int64_t outside = 0;
+
+ private:
+  void hit(int i, const Vec3f& p) {
+    const Vec3f f = d_.sample_T[size_t(i)].leftCols<3>() * p + d_.sample_T[size_t(i)].col(3);
+    const int x = int(std::floor(f.x())), y = int(std::floor(f.y())), z = int(std::floor(f.z()));
+    if (!g_.contains(x, y, z)) {
+      ++outside;
+      return;
+    }
+    d_.hits.set(x, y, z);
+    robot_internal::grow(hit_box, x, y, z);
+  }
+
+  const RobotModel& m_;
+  RobotData& d_;
+  const GridGeometry& g_;
+  Stage s_;
+  double per_index_ = 0;
+};
+
+// World corners of a box of model cells.
+template <class F>
+void for_box_corners(const GridGeometry& g, const Box& b, F&& f) {
+  for (int k = 0; k < 8; ++k) {
+    const Vec3i c((k & 1) ? b[3] + 1 : b[0], (k & 2) ? b[4] + 1 : b[1], (k & 4) ? b[5] + 1 : b[2]);
+    f(g.min_corner_of(c));
+  }
+}
+
+Stage make_stage(const RobotModel& model, const RobotData& d, int link) {
+  Stage s;
+  const Link& l = model.links()[size_t(link)];
+  s.step_m = kStepFraction * model.model_cell_m();
+  if (l.joint < 0) return s;  // the root does not move
+  const Joint& j = model.joints()[size_t(l.joint)];
+  const Pose3d& T = d.T_world_link[size_t(link)];
+  s.prismatic = j.type == JointType::prismatic;
+  s.u = T.linear() * j.axis;
+  s.a = T.translation();
+  const JointInterval& iv = d.joint_interval[size_t(l.joint)];
+  const double v = d.joint_q[size_t(l.joint)];
+  s.d0 = iv.lo - v;
+  s.width = iv.hi - iv.lo;
+  if (!s.prismatic && s.width >= 2 * M_PI) s.d0 = -M_PI, s.width = 2 * M_PI;
+  // Largest lever arm among the stage's points: exact for link and tool clouds, the
+  // corners of the accumulator's box for the swept children (distance to an axis is
+  // convex, so a box's farthest point is a corner).
+  double dmax = 0;
+  auto consider = [&](const Vec3d& p) { dmax = std::max(dmax, axis_distance(s, p)); };
+  for (const Vec3f& p : l.voxels.points_m) consider(T * p.cast<double>());
+  for (size_t t = 0; t < model.tools().size(); ++t)
+    if (d.tool_attached[t] && model.tools()[t].link == link)
+      for (const Vec3f& p : model.tools()[t].voxels.points_m) consider(T * p.cast<double>());
+  const int slot = d.slot_of_link[size_t(link)];
+  if (slot >= 0 && !robot_internal::is_empty(d.slot_box[size_t(slot)]))
+    for_box_corners(d.model_geometry, d.slot_box[size_t(slot)], consider);
+  s.dmax = dmax;
+  const double travel = s.prismatic ? s.width : s.width * dmax;
+  s.n = travel > 0 ? int(std::ceil(travel / s.step_m)) : 0;
+  s.n = std::min<int>(s.n, int(d.sample_T.size()) - 1);
+  return s;
+}
+
+// Sweeps one link (its cloud, its attached tools, its accumulated children) through
+// its joint's interval into the accumulator of `dst_slot`.
+void sweep_link(const RobotModel& model, RobotData& d, int link, int dst_slot) {
+  const Stage s = make_stage(model, d, link);
+  Sweeper sw(model, d);
+  sw.set_stage(s);
+  const Eigen::Isometry3f T = d.T_world_link[size_t(link)].cast<float>();
+  const VoxelModel& vm = model.links()[size_t(link)].voxels;
+  for (int i = 0; i < vm.shell_count; ++i) sw.sweep(T * vm.points_m[size_t(i)]);
+  for (size_t t = 0; t < model.tools().size(); ++t)
+    if (d.tool_attached[t] && model.tools()[t].link == link) {
+      const VoxelModel& tv = model.tools()[t].voxels;
+      for (int i = 0; i < tv.shell_count; ++i) sw.sweep(T * tv.points_m[size_t(i)]);
+    }
+  const int src = d.slot_of_link[size_t(link)];
+  if (link != 0 && src >= 0) {
+    const GridGeometry& g = d.model_geometry;
+    const Vec3f o = (g.origin_m() + Vec3d::Constant(0.5 * g.voxel_size_m())).cast<float>();
+    const float c = float(g.voxel_size_m());
+    robot_internal::for_each_boundary(d.slots[size_t(src)], d.slot_box[size_t(src)], [&](int x, int y, int z) {
+      sw.sweep(o + c * Vec3f(float(x), float(y), float(z)));
+    });
+    robot_internal::clear_box(d.slots[size_t(src)], d.slot_box[size_t(src)]);
+    d.slot_box[size_t(src)] = robot_internal::empty_box();
+  }
+  const Box written = robot_internal::dilate26_or(d.hits, sw.hit_box, d.tmp, d.slots[size_t(dst_slot)]);
+  robot_internal::unite(d.slot_box[size_t(dst_slot)], written);
+  robot_internal::clear_box(d.hits, sw.hit_box);
+}
+
+}  // namespace
+
+void swept_zone(const RobotModel& model, std::span<const double> q, std::span<const double> qd,
+                double horizon_s, RobotData& data, BitGrid& out) {
+  forward_kinematics(model, q, data);
+  joint_intervals(model, q, qd, horizon_s, data);
+  for (size_t s = 0; s < data.slots.size(); ++s) {
+    robot_internal::clear_box(data.slots[s], data.slot_box[s]);
+    data.slot_box[s] = robot_internal::empty_box();
+  }
+  const int n = int(model.links().size());
+  for (int k = n - 1; k >= 1; --k) sweep_link(model, data, k, data.slot_of_link[size_t(model.links()[size_t(k)].parent)]);
+  const int root = data.slot_of_link[0];
+  sweep_link(model, data, 0, root);
+  // Coarsen to fused voxels, fill enclosed cavities (the sweeps carry only shells), and
+  // copy into the workcell grid.
+  BitGrid& coarse = data.coarse;
+  coarse.clear();
+  Box cb = robot_internal::coarsen_or(data.slots[size_t(root)], data.slot_box[size_t(root)], coarse);
+  out.clear();
+  if (robot_internal::is_empty(cb)) return;
+  cb = robot_internal::expand(cb, 1, coarse.geometry());
+  robot_internal::fill_cavities(coarse, cb, data.outside);
+  const Vec3i off = data.coarse_offset;
+  const GridGeometry& og = out.geometry();
+  for (int z = cb[2]; z <= cb[5]; ++z) {
+    if (!(unsigned(z + off.z()) < unsigned(og.nz()))) continue;
+    for (int y = cb[1]; y <= cb[4]; ++y) {
+      if (!(unsigned(y + off.y()) < unsigned(og.ny()))) continue;
+      const uint64_t* r = coarse.row(y, z);
+      for (int w = cb[0] >> 6; w <= cb[3] >> 6; ++w) {
+        uint64_t bits = r[w];
+        while (bits) {
+          const int x = w * 64 + std::countr_zero(bits) + off.x();
+          bits &= bits - 1;
+          if (unsigned(x) < unsigned(og.nx())) out.set(x, y + off.y(), z + off.z());
+        }
+      }
+    }
+  }
+}
+
+void danger_zone(const RobotModel& model, const TimingConfig& timing, std::span<const double> q,
+                 std::span<const double> qd, RobotData& data, BitGrid& out) {
+  swept_zone(model, q, qd, timing.danger_horizon_s(), data, out);
+}
+
+void warning_zone(const RobotModel& model, const TimingConfig& timing, std::span<const double> q,
+                  std::span<const double> qd, RobotData& data, BitGrid& out) {
+  swept_zone(model, q, qd, timing.warning_horizon_s(), data, out);
+}
+
+namespace {
+
+// Upper bound on the path length of point p of `link` when every joint j moves at most
+// data.joint_travel[j] (its path length): walking from the link to the base, each joint
+// adds its travel times the largest lever arm the point can have about it (the current
+// arm plus how far the distal joints can already have carried the point).
+double path_bound(const RobotModel& model, const RobotData& d, int link, const Vec3d& p) {
+  double carried = 0;
+  for (int k = link; k > 0; k = model.links()[size_t(k)].parent) {
+    const int j = model.links()[size_t(k)].joint;
+    const double travel = d.joint_travel[size_t(j)];
+    if (model.joints()[size_t(j)].type == JointType::prismatic) carried += travel;
+    else carried += travel * ((p - d.T_world_link[size_t(k)].translation()).norm() + carried);
+  }
+  return carried;
+}
+
+// Path length of a joint over [0, T]: its speed is at most min(v_max, |qd0| + a t).
+void joint_travels(const RobotModel& model, std::span<const double> qd, double T, RobotData& d) {
+  for (size_t i = 0; i < model.joints().size(); ++i) {
+    const Joint& j = model.joints()[i];
+    const Joint& dr = model.joints()[size_t(model.dof_joints()[size_t(j.q_index)])];
+    const double v0 = std::abs(qd[size_t(j.q_index)]), vm = std::max(dr.max_velocity, v0), a = dr.max_accel;
+    const double t1 = (vm - v0) / a;
+    const double s = T <= t1 ? v0 * T + 0.5 * a * T * T : v0 * t1 + 0.5 * a * t1 * t1 + vm * (T - t1);
+    d.joint_travel[i] = s * std::abs(j.mimic_multiplier);
+  }
+}
+
+Vec3d point_velocity(const RobotModel& model, const RobotData& d, std::span<const double> qd, int link,
+                     const Vec3d& p) {
+  Vec3d v = Vec3d::Zero();
+  for (int k = link; k > 0; k = model.links()[size_t(k)].parent) {
+    const int j = model.links()[size_t(k)].joint;
+    const Joint& jt = model.joints()[size_t(j)];
+    const Pose3d& T = d.T_world_link[size_t(k)];
+    const Vec3d u = T.linear() * jt.axis;
+    const double w = qd[size_t(jt.q_index)] * jt.mimic_multiplier;
+    v += jt.type == JointType::prismatic ? Vec3d(u * w) : Vec3d(w * u.cross(p - T.translation()));
+  }
+  return v;
+}
+
+}  // namespace
+
+StoppingDistance stopping_distance(const RobotModel& model, const TimingConfig& timing, std::span<const double> q,
+                                   std::span<const double> qd, RobotData& data) {
+  StoppingDistance r;
+  forward_kinematics(model, q, data);
+  const double t_react = timing.sensor_period_s + timing.processing_latency_s;
+  auto visit = [&](auto&& f) {
+    for (size_t k = 0; k < model.links().size(); ++k) {
+      const VoxelModel& vm = model.links()[k].voxels;
+      for (int i = 0; i < vm.shell_count; ++i) f(int(k), data.T_world_link[k] * vm.points_m[size_t(i)].cast<double>());
+    }
+    for (size_t t = 0; t < model.tools().size(); ++t) {
+      if (!data.tool_attached[t]) continue;
+      const int k = model.tools()[t].link;
+      const VoxelModel& vm = model.tools()[t].voxels;
+      for (int i = 0; i < vm.shell_count; ++i) f(k, data.T_world_link[size_t(k)] * vm.points_m[size_t(i)].cast<double>());
+    }
+  };
+  visit([&](int k, const Vec3d& p) {
+    const double s = point_velocity(model, data, qd, k, p).norm();
+    if (s > r.fastest_point_speed_m_s) r.fastest_point_speed_m_s = s, r.fastest_link = k;
+  });
+  joint_travels(model, qd, t_react, data);
+  double s_r = 0;
+  visit([&](int k, const Vec3d& p) { s_r = std::max(s_r, path_bound(model, data, k, p)); });
+  joint_travels(model, qd, timing.danger_horizon_s(), data);
+  double total = 0;
+  visit([&](int k, const Vec3d& p) { total = std::max(total, path_bound(model, data, k, p)); });
+  r.reaction_distance_m = s_r;
+  r.stopping_distance_m = std::max(0.0, total - s_r);
+  return r;
+}
+
+}  // namespace cellguard

@@ -1,0 +1,379 @@
+#include "robot/robot_model.hpp"
+
+#include <console_bridge/console.h>
+#include <spdlog/spdlog.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <mutex>
+#include <sstream>
+
+#include "core/config_error.hpp"
+
+namespace cellguard {
+
+std::string_view to_string(JointType t) {
+  switch (t) {
+    case JointType::revolute: return "revolute";
+    case JointType::continuous: return "continuous";
+    case JointType::prismatic: return "prismatic";
+  }
+  return "?";
+}
+
+namespace {
+
+// urdfdom reports why it rejects a file through console_bridge; capture those lines so
+// the ConfigError can carry them.
+class CaptureHandler : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) lines += (lines.empty() ? "" : "; ") + text;
+  }
+  std::string lines;
+};
+
+urdf::ModelInterfaceSharedPtr parse_urdf(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw ConfigError(file.string() + ": URDF file not found or unreadable");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  static std::mutex mutex;  // console_bridge's handler is process-global
+  std::lock_guard lock(mutex);
+  CaptureHandler capture;
+  console_bridge::useOutputHandler(&capture);
+  urdf::ModelInterfaceSharedPtr model;
+  try {
+    model = urdf::parseURDF(ss.str());
+  } catch (const std::exception& e) {
+    capture.lines += e.what();
+  }
+  console_bridge::restorePreviousOutputHandler();
+  if (!model)
+    throw ConfigError(file.string() + ": malformed URDF (urdfdom: " +
+                      (capture.lines.empty() ? std::string("no details") : capture.lines) + ")");
+  return model;
+}
+
+Pose3d to_pose(const urdf::Pose& p) {
+  double qx, qy, qz, qw;
+  p.rotation.getQuaternion(qx, qy, qz, qw);
+  Pose3d T = Pose3d::Identity();
+  T.linear() = Eigen::Quaterniond(qw, qx, qy, qz).normalized().toRotationMatrix();
+  T.translation() = Vec3d(p.position.x, p.position.y, p.position.z);
+  return T;
+}
+
+// package://pkg/rest and file:// URIs, or a path relative to the URDF's folder.
+std::filesystem::path resolve_mesh(const std::string& uri, const std::filesystem::path& urdf_dir) {
+  const std::string pkg = "package://", file = "file://";
+  if (uri.rfind(file, 0) == 0) return uri.substr(file.size());
+  if (uri.rfind(pkg, 0) == 0) {
+    const std::string rest = uri.substr(pkg.size());
+    const auto slash = rest.find('/');
+    const std::string inner = slash == std::string::npos ? rest : rest.substr(slash + 1);
+    if (std::filesystem::exists(urdf_dir / inner)) return urdf_dir / inner;
+    for (auto dir = urdf_dir; !dir.empty() && dir != dir.parent_path(); dir = dir.parent_path())
+      if (std::filesystem::exists(dir / rest)) return dir / rest;
+    return urdf_dir / inner;
+  }
+  std::filesystem::path p(uri);
+  return p.is_absolute() ? p : urdf_dir / p;
+}
+
+TriangleMesh geometry_mesh(const urdf::Geometry& g, const std::filesystem::path& urdf_file,
+                           const std::string& link) {
+  const std::string where = urdf_file.string() + ": link '" + link + "'";
+  switch (g.type) {
+    case urdf::Geometry::BOX: {
+      const auto& b = static_cast<const urdf::Box&>(g);
+      return make_box({b.dim.x, b.dim.y, b.dim.z});
+    }
+    case urdf::Geometry::CYLINDER: {
+      const auto& c = static_cast<const urdf::Cylinder&>(g);
+      return make_cylinder(c.radius, c.length, 32);
+    }
+    case urdf::Geometry::SPHERE:
+      return make_sphere(static_cast<const urdf::Sphere&>(g).radius, 2);
+    case urdf::Geometry::MESH: {
+      const auto& m = static_cast<const urdf::Mesh&>(g);
+      const auto path = resolve_mesh(m.filename, urdf_file.parent_path());
+      try {
+        return load_mesh(path, Vec3d(m.scale.x, m.scale.y, m.scale.z));
+      } catch (const ConfigError& e) {
+        throw ConfigError(where + " <mesh filename=\"" + m.filename + "\">: " + e.what());
+      }
+    }
+  }
+  throw ConfigError(where + ": unsupported geometry type");
+}
+
+}  // namespace
+
+class RobotModelBuilder {
+ public:
+  RobotModelBuilder(const RobotConfig& cfg, const GridGeometry& grid) : cfg_(cfg) {
+    m_.id_ = cfg.id;
+    m_.urdf_ = cfg.urdf;
+    m_.T_world_base_ = cfg.T_world_base;
+    m_.fused_grid_ = grid;
+  }
+
+  RobotModel build() {
+    urdf_ = parse_urdf(cfg_.urdf);
+    m_.urdf_name_ = urdf_->getName();
+    check_tree();
+    const auto root = urdf_->getRoot();
+    if (!root) throw ConfigError(file() + ": URDF has no root link");
+    add_link(*root, -1, nullptr, Pose3d::Identity());
+    resolve_dofs();
+    apply_accelerations();
+    add_tools();
+    voxelize_all();
+    return std::move(m_);
+  }
+
+ private:
+  std::string file() const { return cfg_.urdf.string(); }
+
+  // urdfdom keeps only the last parent of a link; a link that is the child of two joints
+  // (a kinematic loop) must be rejected before walking the tree.
+  void check_tree() {
+    std::map<std::string, std::string> parent_joint;
+    for (const auto& [name, joint] : urdf_->joints_) {
+      auto [it, inserted] = parent_joint.emplace(joint->child_link_name, name);
+      if (!inserted)
+        throw ConfigError(file() + ": link '" + joint->child_link_name + "' is the child of joints '" +
+                          it->second + "' and '" + name +
+                          "' (expected a kinematic tree without cycles)");
+    }
+    for (const auto& [child, jname] : parent_joint) {
+      std::string cur = child;
+      for (size_t steps = 0; parent_joint.count(cur); ++steps) {
+        cur = urdf_->joints_.at(parent_joint.at(cur))->parent_link_name;
+        if (steps > parent_joint.size())
+          throw ConfigError(file() + ": joint '" + jname + "' closes a kinematic cycle through link '" + child +
+                            "' (expected a tree)");
+      }
+    }
+  }
+
+  TriangleMesh link_mesh(const urdf::Link& link) {
+    TriangleMesh mesh;
+    const bool want_visual = cfg_.geometry == GeometrySource::visual;
+    auto add = [&](const urdf::GeometrySharedPtr& g, const urdf::Pose& origin) {
+      if (g) append(mesh, transform(geometry_mesh(*g, cfg_.urdf, link.name), to_pose(origin)));
+    };
+    if (want_visual && !link.visual_array.empty()) {
+      for (const auto& v : link.visual_array) add(v->geometry, v->origin);
+    } else {
+      if (want_visual && !link.collision_array.empty())
+        spdlog::warn("{}: link '{}' has no <visual>; using its <collision> geometry", file(), link.name);
+      for (const auto& c : link.collision_array) add(c->geometry, c->origin);
+    }
+    return mesh;
+  }
+
+  void add_link(const urdf::Link& link, int parent_body, const urdf::Joint* joint, const Pose3d& T_parent_link) {
+    int body = parent_body;
+    Pose3d T_body_link = T_parent_link;
+    if (parent_body < 0 || joint->type != urdf::Joint::FIXED) {
+      body = int(m_.links_.size());
+      Link l;
+      l.name = link.name;
+      l.parent = parent_body;
+      if (parent_body >= 0) {
+        l.T_parent_joint = T_parent_link;
+        l.joint = add_joint(*joint, body);
+        m_.links_[size_t(parent_body)].children.push_back(body);
+      }
+      m_.links_.push_back(std::move(l));
+      T_body_link = Pose3d::Identity();
+    }
+    Link& l = m_.links_[size_t(body)];
+    if (l.name != link.name) l.merged.push_back(link.name);
+    else l.merged.insert(l.merged.begin(), link.name);
+    append(l.mesh, transform(link_mesh(link), T_body_link));
+    m_.frames_.push_back({link.name, body, T_body_link});
+    for (const auto& child_joint : link.child_joints) {
+      const auto child = urdf_->getLink(child_joint->child_link_name);
+      if (!child)
+        throw ConfigError(file() + ": joint '" + child_joint->name + "' names a missing child link '" +
+                          child_joint->child_link_name + "'");
+      add_link(*child, body, child_joint.get(), T_body_link * to_pose(child_joint->parent_to_joint_origin_transform));
+    }
+  }
+
+  int add_joint(const urdf::Joint& uj, int child_body) {
+    const std::string where = file() + ": joint '" + uj.name + "'";
+    Joint j;
+    j.name = uj.name;
+    j.child_link = child_body;
+    switch (uj.type) {
+      case urdf::Joint::REVOLUTE: j.type = JointType::revolute; break;
+      case urdf::Joint::CONTINUOUS: j.type = JointType::continuous; break;
+      case urdf::Joint::PRISMATIC: j.type = JointType::prismatic; break;
+      default:
+        throw ConfigError(where + ": unsupported joint type (expected revolute, continuous, prismatic or fixed)");
+    }
+    const Vec3d axis(uj.axis.x, uj.axis.y, uj.axis.z);
+    if (!(axis.norm() > 1e-9)) throw ConfigError(where + " <axis>: expected a non-zero axis, found (0 0 0)");
+    j.axis = axis.normalized();
+    if (!uj.limits)
+      throw ConfigError(where + ": has no <limit> (expected <limit velocity=...> and, unless continuous, lower/upper)");
+    j.max_velocity = uj.limits->velocity;
+    if (!(j.max_velocity > 0) || !std::isfinite(j.max_velocity))
+      throw ConfigError(where + " <limit velocity>: expected > 0, found " + std::to_string(j.max_velocity));
+    if (j.type == JointType::continuous) {
+      j.lower = -std::numeric_limits<double>::infinity();
+      j.upper = std::numeric_limits<double>::infinity();
+    } else {
+      j.lower = uj.limits->lower;
+      j.upper = uj.limits->upper;
+      if (!(j.lower <= j.upper))
+        throw ConfigError(where + " <limit>: expected lower <= upper, found lower=" + std::to_string(j.lower) +
+                          " upper=" + std::to_string(j.upper));
+    }
+    if (uj.mimic) {
+      j.is_mimic = true;
+      j.mimic_of = uj.mimic->joint_name;
+      j.mimic_multiplier = uj.mimic->multiplier;
+      j.mimic_offset = uj.mimic->offset;
+    }
+    m_.joints_.push_back(std::move(j));
+    return int(m_.joints_.size() - 1);
+  }
+
+  void resolve_dofs() {
+    for (size_t i = 0; i < m_.joints_.size(); ++i)
+      if (!m_.joints_[i].is_mimic) {
+        m_.joints_[i].q_index = m_.dof_++;
+        m_.dof_joints_.push_back(int(i));
+      }
+    for (Joint& j : m_.joints_) {
+      if (!j.is_mimic) continue;
+      const int d = m_.joint_index(j.mimic_of);
+      if (d < 0 || m_.joints_[size_t(d)].is_mimic)
+        throw ConfigError(file() + ": joint '" + j.name + "' <mimic joint=\"" + j.mimic_of +
+                          "\">: expected a moving, non-mimic joint, found " + (d < 0 ? "none" : "a mimic"));
+      j.q_index = m_.joints_[size_t(d)].q_index;
+    }
+  }
+
+  void apply_accelerations() {
+    const auto& a = cfg_.max_accel_rad_s2;
+    if (a.size() != 1 && int(a.size()) != m_.dof_)
+      throw ConfigError("robot '" + cfg_.id + "' max_accel_rad_s2: expected 1 or " + std::to_string(m_.dof_) +
+                        " values (one per joint of " + file() + "), found " + std::to_string(a.size()));
+    for (double v : a)
+      if (!(v > 0) || !std::isfinite(v))
+        throw ConfigError("robot '" + cfg_.id + "' max_accel_rad_s2: expected values > 0, found " + std::to_string(v));
+    for (int d = 0; d < m_.dof_; ++d) m_.joints_[size_t(m_.dof_joints_[size_t(d)])].max_accel = a.size() == 1 ? a[0] : a[size_t(d)];
+    for (Joint& j : m_.joints_)
+      if (j.is_mimic) j.max_accel = std::abs(j.mimic_multiplier) * m_.joints_[size_t(m_.dof_joints_[size_t(j.q_index)])].max_accel;
+  }
+
+  void add_tools() {
+    for (const ToolConfig& tc : cfg_.tools) {
+      const int f = m_.frame_index(tc.link);
+      if (f < 0) throw ConfigError("robot '" + cfg_.id + "' tool '" + tc.id + "' link: no link '" + tc.link + "' in " + file());
+      Tool t;
+      t.id = tc.id;
+      t.link = m_.frames_[size_t(f)].link;
+      t.T_link_tool = m_.frames_[size_t(f)].T_link_frame * tc.T_link_tool;
+      TriangleMesh local;
+      if (tc.box_size_m) local = make_box(*tc.box_size_m);
+      else {
+        try {
+          local = load_mesh(tc.mesh, tc.mesh_scale);
+        } catch (const ConfigError& e) {
+          throw ConfigError("robot '" + cfg_.id + "' tool '" + tc.id + "' mesh: " + e.what());
+        }
+      }
+      t.mesh = transform(local, t.T_link_tool);
+      m_.tools_.push_back(std::move(t));
+    }
+  }
+
+  void voxelize_all() {
+    const double cell = m_.model_cell_m();
+    std::vector<double> chain(m_.links_.size(), 0.0);  // bound on |origin of link| from the base
+    double reach = 0.0;
+    auto extent = [](const VoxelModel& v) {
+      double r = 0;
+      for (const Vec3f& p : v.points_m) r = std::max(r, double(p.norm()));
+      return v.points_m.empty() ? 0.0 : r + v.point_radius_m();
+    };
+    for (size_t k = 0; k < m_.links_.size(); ++k) {
+      Link& l = m_.links_[k];
+      l.voxels = voxelize(l.mesh, cell);
+      if (!l.mesh.empty() && !l.voxels.watertight)
+        spdlog::warn("{}: link '{}' mesh is not watertight; its voxel model keeps the surface and fills only enclosed cells",
+                     file(), l.name);
+      if (l.parent >= 0) {
+        const Joint& j = m_.joints_[size_t(l.joint)];
+        double travel = 0;
+        if (j.type == JointType::prismatic) travel = std::max(std::abs(j.lower), std::abs(j.upper));
+        chain[k] = chain[size_t(l.parent)] + l.T_parent_joint.translation().norm() + travel;
+      }
+      reach = std::max(reach, chain[k] + extent(l.voxels));
+    }
+    for (Tool& t : m_.tools_) {
+      t.voxels = voxelize(t.mesh, cell);
+      reach = std::max(reach, chain[size_t(t.link)] + extent(t.voxels));
+    }
+    m_.reach_bound_m_ = reach + cell;
+  }
+
+  const RobotConfig& cfg_;
+  RobotModel m_;
+  urdf::ModelInterfaceSharedPtr urdf_;
+};
+
+RobotModel RobotModel::load(const RobotConfig& config, const GridGeometry& fused_grid) {
+  if (fused_grid.voxel_count() <= 0) throw ConfigError("robot '" + config.id + "': empty fused grid");
+  return RobotModelBuilder(config, fused_grid).build();
+}
+
+int RobotModel::link_index(std::string_view name) const {
+  for (size_t i = 0; i < links_.size(); ++i)
+    if (links_[i].name == name) return int(i);
+  return -1;
+}
+int RobotModel::joint_index(std::string_view name) const {
+  for (size_t i = 0; i < joints_.size(); ++i)
+    if (joints_[i].name == name) return int(i);
+  return -1;
+}
+int RobotModel::frame_index(std::string_view name) const {
+  for (size_t i = 0; i < frames_.size(); ++i)
+    if (frames_[i].name == name) return int(i);
+  return -1;
+}
+int RobotModel::tool_index(std::string_view id) const {
+  for (size_t i = 0; i < tools_.size(); ++i)
+    if (tools_[i].id == id) return int(i);
+  return -1;
+}
+
+bool RobotModel::within_limits(const std::vector<double>& q, double tol) const {
+  if (int(q.size()) != dof_) return false;
+  for (const Joint& j : joints_) {
+    const double v = j.value(q[size_t(j.q_index)]);
+    if (j.bounded() && (v < j.lower - tol || v > j.upper + tol)) return false;
+  }
+  return true;
+}
+
+RobotConfig robot_config_for(const std::filesystem::path& urdf, double max_accel_rad_s2, std::string id) {
+  RobotConfig c;
+  c.id = std::move(id);
+  c.urdf = std::filesystem::absolute(urdf);
+  c.max_accel_rad_s2 = {max_accel_rad_s2};
+  return c;
+}
+
+}  // namespace cellguard
