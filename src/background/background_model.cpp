@@ -51,35 +51,44 @@ void BackgroundLearner::add_frame(const BitGrid& occupied, const BitGrid& free) 
 }
 
 BackgroundModel BackgroundLearner::finish(const BitGrid& robots_posed) const {
+  return finish(robots_posed, BitGrid(geometry_));
+}
+
+BackgroundModel BackgroundLearner::finish(const BitGrid& robots_moving, const BitGrid& robots_fixed) const {
   if (frames_ == 0) throw std::logic_error("BackgroundLearner::finish: no learning frame was added");
-  if (robots_posed.geometry() != geometry_)
+  if (robots_moving.geometry() != geometry_ || robots_fixed.geometry() != geometry_)
     throw std::invalid_argument("BackgroundLearner::finish: robot grid geometry differs from the workcell's");
   BitGrid exclusion(geometry_);
-  BallDilator(geometry_, exclusion_margin_m_).apply(robots_posed, exclusion);
+  BallDilator(geometry_, exclusion_margin_m_).apply(robots_moving, exclusion);
 
   const int occ_min = std::max(1, int(std::ceil(options_.occupied_fraction * frames_ - 1e-9)));
   const int free_min = std::max(1, int(std::ceil(options_.free_fraction * frames_ - 1e-9)));
-  BitGrid static_occupied(geometry_), mostly_free(geometry_);
+  BitGrid sensed_occupied(geometry_), mostly_free(geometry_);
   for (int z = 0; z < geometry_.nz(); ++z)
     for (int y = 0; y < geometry_.ny(); ++y)
       for (int x = 0; x < geometry_.nx(); ++x) {
-        if (occupied_count_.at(x, y, z) >= occ_min) static_occupied.set(x, y, z);
+        if (occupied_count_.at(x, y, z) >= occ_min) sensed_occupied.set(x, y, z);
         else if (free_count_.at(x, y, z) >= free_min) mostly_free.set(x, y, z);
       }
+  BitGrid static_occupied(sensed_occupied);
   static_occupied.and_not(exclusion);
 
-  // Inaccessible unknown: not reachable through non-static-occupied voxels. The exclusion
-  // zone is passable (the robot will move away), so the robot's own inside and its
-  // shadows are reachable and never become background.
-  BitGrid passable(static_occupied);
+  // Walls for the accessibility analysis: what the sensors saw occupied, except the
+  // moving links (they will move away, so their inside and their shadows are reachable),
+  // plus the fixed base links (solid, static).
+  BitGrid walls(sensed_occupied);
+  walls.and_not(robots_moving);
+  walls |= robots_fixed;
+  BitGrid passable(walls);
   passable.invert();
   BitGrid accessible(geometry_);
   AccessBuffers buffers(geometry_);
   accessible_space(passable, access_faces_, buffers, accessible);
-  BitGrid inaccessible_unknown(passable);  // non-occupied ...
+  BitGrid inaccessible_unknown(passable);      // not a wall ...
   inaccessible_unknown.and_not(accessible);    // ... unreachable ...
   inaccessible_unknown.and_not(mostly_free);   // ... and not observed free
   inaccessible_unknown.and_not(exclusion);
+  inaccessible_unknown.and_not(static_occupied);
   return BackgroundModel(std::move(static_occupied), std::move(inaccessible_unknown), access_faces_,
                          config_hash_, frames_);
 }

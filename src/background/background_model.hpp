@@ -10,8 +10,11 @@
 //   inaccessible_unknown voxels not occupied, not mostly free during learning, and not
 //                        reachable from an access face without crossing static_occupied
 //                        (the inside of a closed box or a closed pedestal).
-// The robots' exclusion zone (posed occupancy dilated by robot_exclusion_margin_m) is
-// never background: a robot moves, and a person may later stand where it stood.
+// The robots' exclusion zone (the posed occupancy of their moving links dilated by
+// background.robot_exclusion_margin_m) is never background: a robot moves, and a person
+// may later stand where it stood. The accessibility analysis at learning treats the
+// moving links as passable (they will move away), and sensed occupied voxels elsewhere
+// and the fixed base links as walls.
 #include <cstdint>
 #include <filesystem>
 #include <vector>
@@ -77,9 +80,16 @@ class BackgroundLearner {
   // One fused frame, classified (occupied and free; everything else is unknown).
   void add_frame(const BitGrid& occupied, const BitGrid& free);
   int frames() const { return frames_; }
-  // robots_posed: union of every robot's posed occupancy (with tools) at its learning
-  // pose; it is dilated by background.robot_exclusion_margin_m and excluded. Throws
-  // std::logic_error when no frame was added.
+  // robots_moving: union of the posed occupancy (with tools) of every robot link that a
+  // joint moves, at the learning pose; it is dilated by robot_exclusion_margin_m and never
+  // becomes background (a person may later stand where it stood).
+  // robots_fixed: the links no joint moves (each robot's base). They are static: voxels
+  // seen occupied there may become background, and they block the accessibility analysis
+  // (the inside of a closed pedestal under the base is inaccessible).
+  // Throws std::logic_error when no frame was added.
+  BackgroundModel finish(const BitGrid& robots_moving, const BitGrid& robots_fixed) const;
+  // Treats the whole robot as moving: conservative (never less foreground), but a base's
+  // pedestal may then leak into the robot's exclusion zone and count as accessible.
   BackgroundModel finish(const BitGrid& robots_posed) const;
 
  private:

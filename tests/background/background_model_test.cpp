@@ -1,0 +1,180 @@
+#include "background/background_model.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "background/dilation.hpp"
+#include "background/synthetic_cell.hpp"
+#include "core/config_error.hpp"
+
+namespace cellguard::background {
+namespace {
+
+using testing::ArmPose;
+using testing::SyntheticCell;
+
+BackgroundModel learn(const WorkcellConfig& cfg, const SyntheticCell& cell, const ArmPose& pose, int frames = 10) {
+  BackgroundLearner learner(cfg);
+  const auto f = cell.frame(pose);
+  for (int i = 0; i < frames; ++i) learner.add_frame(f.occupied, f.free);
+  return learner.finish(cell.robot_moving(pose), cell.robot_fixed());
+}
+
+TEST(BackgroundModel, ClosedBoxInsideIsBackgroundScreenShadowIsNot) {
+  const WorkcellConfig cfg = default_workcell();
+  SyntheticCell cell(cfg);
+  const BackgroundModel m = learn(cfg, cell, ArmPose{});
+  EXPECT_EQ(m.learned_frames(), 10);
+  EXPECT_TRUE(m.inaccessible_unknown().test(15, 15, 4));   // inside the closed box
+  EXPECT_TRUE(m.background().test(15, 15, 4));
+  EXPECT_TRUE(m.background().test(40, 40, 5));              // inside the closed pedestal
+  EXPECT_TRUE(m.static_occupied().test(10, 15, 4));         // the box wall
+  EXPECT_FALSE(m.background().test(65, 20, 10));            // behind the screen: accessible
+  EXPECT_FALSE(m.background().test(30, 30, 10));            // open space
+  EXPECT_TRUE(m.static_occupied().test(60, 20, 10));        // the screen
+}
+
+TEST(BackgroundModel, MovingLinksAndTheirMarginAreNeverBackground) {
+  const WorkcellConfig cfg = default_workcell();
+  SyntheticCell cell(cfg);
+  const ArmPose pose{};
+  const BackgroundModel m = learn(cfg, cell, pose);
+  BitGrid zone(cfg.grid());
+  dilate_ball_reference(cell.robot_moving(pose), cfg.background.robot_exclusion_margin_m, zone);
+  EXPECT_GT(zone.count(), cell.robot_moving(pose).count());
+  EXPECT_FALSE(m.background().intersects(zone));
+  // The fixed base and the pedestal it stands on are static background.
+  EXPECT_TRUE(m.static_occupied().test(40, 40, 11));
+  EXPECT_TRUE(m.static_occupied().test(38, 40, 14));
+  EXPECT_TRUE(m.background().test(40, 40, 5));
+}
+
+TEST(BackgroundModel, WholeRobotAsMovingIsConservative) {
+  const WorkcellConfig cfg = default_workcell();
+  SyntheticCell cell(cfg);
+  BackgroundLearner learner(cfg);
+  const auto f = cell.frame(ArmPose{});
+  for (int i = 0; i < 3; ++i) learner.add_frame(f.occupied, f.free);
+  const BackgroundModel all_moving = learner.finish(f.robot);
+  const BackgroundModel split = learner.finish(cell.robot_moving(ArmPose{}), cell.robot_fixed());
+  BitGrid extra(all_moving.background());
+  extra.and_not(split.background());
+  EXPECT_FALSE(extra.any());  // never more background
+  EXPECT_FALSE(all_moving.static_occupied().test(40, 40, 11));  // the pedestal top is excluded
+}
+
+TEST(BackgroundModel, OccupiedInHalfTheFramesIsStatic) {
+  const WorkcellConfig cfg = default_workcell();
+  const GridGeometry g = cfg.grid();
+  BackgroundLearner learner(cfg);
+  BitGrid occ(g), free(g), none(g);
+  free.fill_all();
+  for (int i = 0; i < 10; ++i) {
+    occ.clear();
+    if (i < 5) occ.set(5, 5, 5);   // 5 of 10 frames
+    if (i < 4) occ.set(7, 7, 7);   // 4 of 10 frames
+    BitGrid f(free);
+    f.and_not(occ);
+    learner.add_frame(occ, f);
+  }
+  const BackgroundModel m = learner.finish(none);
+  EXPECT_TRUE(m.static_occupied().test(5, 5, 5));
+  EXPECT_FALSE(m.static_occupied().test(7, 7, 7));
+  EXPECT_EQ(m.static_occupied().count(), 1);
+  EXPECT_EQ(m.inaccessible_unknown().count(), 0);
+}
+
+TEST(BackgroundModel, FinishWithoutFramesThrows) {
+  const WorkcellConfig cfg = default_workcell();
+  BackgroundLearner learner(cfg);
+  EXPECT_THROW(learner.finish(BitGrid(cfg.grid())), std::logic_error);
+}
+
+class BackgroundFile : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::path(CELLGUARD_BINARY_DIR) / "test_background_files";
+    std::filesystem::create_directories(dir_);
+  }
+  std::filesystem::path dir_;
+};
+
+TEST_F(BackgroundFile, RoundTrips) {
+  const WorkcellConfig cfg = default_workcell();
+  SyntheticCell cell(cfg);
+  const BackgroundModel m = learn(cfg, cell, ArmPose{});
+  const auto file = dir_ / "roundtrip.cgbg";
+  m.save(file);
+  const BackgroundModel back = BackgroundModel::load(file, cfg);
+  EXPECT_TRUE(back == m);
+  EXPECT_EQ(back.background(), m.background());
+  EXPECT_LT(std::filesystem::file_size(file), 200000u);  // 2 x 51,200 bytes of bits + header
+}
+
+std::string load_error(const std::filesystem::path& file, const WorkcellConfig& cfg) {
+  try {
+    BackgroundModel::load(file, cfg);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST_F(BackgroundFile, MismatchingConfigIsRefusedWithAClearMessage) {
+  const WorkcellConfig cfg = default_workcell();
+  SyntheticCell cell(cfg);
+  const auto file = dir_ / "mismatch.cgbg";
+  learn(cfg, cell, ArmPose{}).save(file);
+
+  WorkcellConfig other = cfg;
+  other.content_hash ^= 1;  // any edit of the workcell file changes its hash
+  const std::string hash_msg = load_error(file, other);
+  EXPECT_NE(hash_msg.find(file.string()), std::string::npos) << hash_msg;
+  EXPECT_NE(hash_msg.find("workcell config hash mismatch"), std::string::npos) << hash_msg;
+
+  WorkcellConfig finer = cfg;
+  set_voxel_size(finer, 0.02);
+  const std::string grid_msg = load_error(file, finer);
+  EXPECT_NE(grid_msg.find("grid geometry mismatch"), std::string::npos) << grid_msg;
+  EXPECT_NE(grid_msg.find("200x200x100"), std::string::npos) << grid_msg;
+  EXPECT_NE(grid_msg.find("80x80x40"), std::string::npos) << grid_msg;
+
+  WorkcellConfig faces = cfg;
+  faces.access_faces.push_back(AccessFace::z_max);
+  const std::string face_msg = load_error(file, faces);
+  EXPECT_NE(face_msg.find("access faces mismatch"), std::string::npos) << face_msg;
+  EXPECT_NE(face_msg.find("z_max"), std::string::npos) << face_msg;
+}
+
+TEST_F(BackgroundFile, BrokenFilesAreRefused) {
+  const WorkcellConfig cfg = default_workcell();
+  SyntheticCell cell(cfg);
+  const auto good = dir_ / "good.cgbg";
+  learn(cfg, cell, ArmPose{}).save(good);
+  std::string bytes;
+  {
+    std::ifstream in(good, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  auto write = [&](const std::string& name, const std::string& content) {
+    const auto p = dir_ / name;
+    std::ofstream(p, std::ios::binary) << content;
+    return p;
+  };
+  EXPECT_NE(load_error(dir_ / "missing.cgbg", cfg).find("cannot open"), std::string::npos);
+  EXPECT_NE(load_error(write("magic.cgbg", "hello world, not a background"), cfg).find("not a cellguard background"),
+            std::string::npos);
+  std::string v2 = bytes;
+  v2[8] = 2;
+  EXPECT_NE(load_error(write("v2.cgbg", v2), cfg).find("unsupported version 2"), std::string::npos);
+  EXPECT_NE(load_error(write("short.cgbg", bytes.substr(0, bytes.size() / 2)), cfg).find("truncated"),
+            std::string::npos);
+  std::string flipped = bytes;
+  flipped[bytes.size() / 2] ^= 0x10;
+  EXPECT_NE(load_error(write("flipped.cgbg", flipped), cfg).find("checksum"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace cellguard::background
