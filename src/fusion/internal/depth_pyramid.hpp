@@ -1,9 +1,8 @@
 #pragma once
 // Min / max pyramids over a per-pixel limit image, for the projective integrator's
 // conservative footprint tests. Level 0 is the image; level k >= 1 has stride 2^(k-1)
-// and a window of 2^k pixels (overlapping cells), so a footprint of w pixels starting at
-// pixel i0 always lies inside cell i0 >> (k-1) of level k = bit_width(w - 2) + 1: one
-// lookup answers "min (max) over every pixel the voxel could cover".
+// and a window of 2^k pixels (overlapping cells), so four reads answer "min (max) over
+// every pixel a voxel could cover" with little slack.
 #include <algorithm>
 #include <bit>
 #include <cstdint>
@@ -12,18 +11,32 @@
 
 namespace cellguard::fusion::internal {
 
-// Level holding any footprint of w x w' pixels (w = max of the two extents, >= 1).
-inline int pyramid_level(int w) { return w <= 1 ? 0 : int(std::bit_width(unsigned(w - 2))) + 1; }
-
 struct PyramidView {
   const PyramidLayout* layout = nullptr;
   const float* cells = nullptr;
-  // Value of the cell of the lowest level that covers pixels [i0, i1] x [j0, j1]
-  // (inside the image).
-  float lookup(int i0, int i1, int j0, int j1) const {
-    const int k = std::min(pyramid_level(std::max(i1 - i0, j1 - j0) + 1), layout->levels() - 1);
-    const int s = std::max(k - 1, 0);
-    return cells[layout->offset[size_t(k)] + int64_t(j0 >> s) * layout->width[size_t(k)] + (i0 >> s)];
+  // Op (min or max) over cells covering pixels [i0, i1] x [j0, j1] (inside the image):
+  // one pixel reads level 0; otherwise the finest level k = s + 1 (stride 2^s, window
+  // 2^(s+1)) on which the footprint starts and ends at most 3 cells apart, where the two
+  // cells a = i0 >> s and b = max(a, (i1 >> s) - 1) per axis (2 x 2 reads) cover it with
+  // less than one stride of slack on each side.
+  template <class Op>
+  float reduce(int i0, int i1, int j0, int j1, Op op) const {
+    if (i0 == i1 && j0 == j1) return cells[int64_t(j0) * layout->width[0] + i0];
+    int s = 0;
+    while ((i1 >> s) - (i0 >> s) > 3 || (j1 >> s) - (j0 >> s) > 3) ++s;
+    const size_t k = size_t(std::min(s + 1, layout->levels() - 1));
+    s = int(k) - 1;
+    const float* level = cells + layout->offset[k];
+    const int64_t w = layout->width[k];
+    const int ia = i0 >> s, ib = std::max(ia, (i1 >> s) - 1);
+    const int ja = j0 >> s, jb = std::max(ja, (j1 >> s) - 1);
+    return op(op(level[ja * w + ia], level[ja * w + ib]), op(level[jb * w + ia], level[jb * w + ib]));
+  }
+  float min(int i0, int i1, int j0, int j1) const {
+    return reduce(i0, i1, j0, j1, [](float a, float b) { return std::min(a, b); });
+  }
+  float max(int i0, int i1, int j0, int j1) const {
+    return reduce(i0, i1, j0, j1, [](float a, float b) { return std::max(a, b); });
   }
 };
 

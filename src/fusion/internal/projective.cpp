@@ -85,7 +85,7 @@ inline bool inside_image(const Kernel& k, const Window& w) {
 inline bool voxel_free(const Kernel& k, const Vec3f& c) {
   Window w;
   if (!window_of(k, c, k.voxel_half, w) || !inside_image(k, w)) return false;
-  const float limit = k.free_pyr.lookup(int(w.i0), int(w.i1), int(w.j0), int(w.j1));
+  const float limit = k.free_pyr.min(int(w.i0), int(w.i1), int(w.j0), int(w.j1));
   return c.z() + k.voxel_half.z() < limit;
 }
 
@@ -101,8 +101,8 @@ BlockClass classify_block(const Kernel& k, const Vec3f& c, const Vec3f& h) {
   const int i0 = int(std::max(w.i0, 0.0f)), i1 = int(std::min(w.i1, float(k.W - 1)));
   const int j0 = int(std::max(w.j0, 0.0f)), j1 = int(std::min(w.j1, float(k.H - 1)));
   // Behind every hit band it could be seen through (or seen by no return at all).
-  if (c.z() - h.z() > k.occ_pyr.lookup(i0, i1, j0, j1)) return BlockClass::unknown;
-  if (inside && c.z() + h.z() < k.free_pyr.lookup(i0, i1, j0, j1)) return BlockClass::free;
+  if (c.z() - h.z() > k.occ_pyr.max(i0, i1, j0, j1)) return BlockClass::unknown;
+  if (inside && c.z() + h.z() < k.free_pyr.min(i0, i1, j0, j1)) return BlockClass::free;
   return BlockClass::mixed;
 }
 
