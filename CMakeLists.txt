@@ -58,3 +58,8 @@ cellguard_executable()
 if(CELLGUARD_BENCH)
   cellguard_benchmarks()
 endif()
+
+# The background tests run the simulator and fusion on the default scenario.
+if(TARGET test_background)
+  target_link_libraries(test_background PRIVATE cellguard_sim)
+endif()
