@@ -1,0 +1,182 @@
+#include "runtime/pictures.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "io/draw.hpp"
+#include "io/image_write.hpp"
+#include "io/plot.hpp"
+#include "safety/safety_zone.hpp"
+#include "sensors/camera_model.hpp"
+
+namespace cellguard::runtime {
+
+namespace {
+
+const Rgb8 kDanger{230, 30, 30}, kWarning{255, 150, 0}, kSafety{40, 200, 60}, kRobot{70, 110, 230},
+    kBackground{150, 150, 150}, kObserved{20, 150, 40}, kUnobserved{160, 60, 200}, kWhite{255, 255, 255},
+    kBlack{0, 0, 0};
+
+const char* command_name(Command c) { return c == Command::run ? "RUN" : c == Command::slow ? "SLOW" : "HALT"; }
+
+}  // namespace
+
+Pictures::Pictures(const Pipeline& pipeline, int sensor) : p_(pipeline), sensor_(sensor), safety_(pipeline.grid()) {}
+
+bool Pictures::project(const Vec3d& p_world, Vec2d& uv, double& depth_m) const {
+  const SensorConfig& s = p_.config().sensors[size_t(sensor_)];
+  const Vec3d p = s.T_world_sensor.inverse() * p_world;
+  depth_m = p.z();
+  return CameraModel::from_config(s).project(p, uv);
+}
+
+// Marks the image footprint of every voxel of `zone` (a square of the voxel's projected size).
+void Pictures::splat(const BitGrid& zone, Image<uint8_t>& mask) const {
+  const SensorConfig& s = p_.config().sensors[size_t(sensor_)];
+  const GridGeometry& g = zone.geometry();
+  zone.for_each_set([&](int x, int y, int z) {
+    Vec2d uv;
+    double d = 0;
+    if (!project(g.center_of({x, y, z}), uv, d) || d <= 0.05) return;
+    const int half = std::max(1, int(std::ceil(0.5 * s.intrinsics.fx * g.voxel_size_m() / d)));
+    const int u0 = int(std::lround(uv.x())), v0 = int(std::lround(uv.y()));
+    for (int v = v0 - half; v <= v0 + half; ++v)
+      for (int u = u0 - half; u <= u0 + half; ++u)
+        if (mask.inside(u, v)) mask.at(u, v) = 255;
+  });
+}
+
+Image<Rgb8> Pictures::sensor_view(const SafetyCycle& cycle, const DepthFrame* frame, const CycleReport& report) {
+  const SensorConfig& s = p_.config().sensors[size_t(sensor_)];
+  Image<Rgb8> img(s.width_px, s.height_px, Rgb8{40, 40, 40});
+  if (frame && !frame->intensity.empty())
+    for (int64_t i = 0; i < img.size(); ++i) {
+      // Lightened so the zones stand out (the paper's note on its own Fig. 1).
+      const uint8_t g = uint8_t(80 + frame->intensity[i] * 175 / 255);
+      img[i] = {g, g, g};
+    }
+  Image<uint8_t> mask(s.width_px, s.height_px, 0);
+  for (size_t r = 0; r < p_.robots().size(); ++r) {
+    mask.fill(0);
+    splat(cycle.warning_zone(int(r)), mask);
+    io::blend_mask(img, mask, kWarning, 0.30);
+    mask.fill(0);
+    splat(cycle.danger_zone(int(r)), mask);
+    io::blend_mask(img, mask, kDanger, 0.40);
+  }
+  if (!cycle.learning() && !cycle.components().empty()) {
+    safety_.clear();
+    const safety::ZoneStencil stencil(safety::ZoneRadius(cycle.safety_radius_m(), p_.grid().voxel_size_m()));
+    safety::materialize_safety_zone(cycle.component_buffers(), -1, stencil, safety_);
+    mask.fill(0);
+    splat(safety_, mask);
+    io::blend_mask(img, mask, kSafety, 0.35);
+    io::outline_mask(img, mask, kSafety);
+  }
+  for (size_t r = 0; r < report.robots.size(); ++r) {
+    const RobotReport& rr = report.robots[r];
+    Vec2d uv;
+    double d = 0;
+    if (rr.has_where && rr.command != Command::run && project(rr.where_m, uv, d) && d > 0) {
+      const int radius = std::max(10, int(0.3 * s.intrinsics.fx / d));
+      io::draw_circle(img, int(uv.x()), int(uv.y()), radius, rr.command == Command::halt ? kDanger : kWarning, 2);
+    }
+  }
+  std::string text = fmt::format("{} t={:.2f}s", s.id, report.time_s);
+  for (size_t r = 0; r < report.robots.size(); ++r)
+    text += fmt::format("  {} {}", p_.config().robots[r].id, command_name(report.robots[r].command));
+  io::fill_rect(img, 0, 0, s.width_px - 1, 14, kBlack);
+  io::draw_text(img, 3, 11, text, kWhite, 11.0);
+  return img;
+}
+
+Image<Rgb8> Pictures::top_view(const SafetyCycle& cycle, const CycleReport& report) {
+  const GridGeometry& g = p_.grid();
+  const int scale = std::max(1, 480 / std::max(g.nx(), g.ny()));
+  Image<Rgb8> img(g.nx() * scale, g.ny() * scale + 16, kWhite);
+  auto paint = [&](const BitGrid& grid, Rgb8 color) {
+    grid.for_each_set([&](int x, int y, int) {
+      const int v0 = (g.ny() - 1 - y) * scale + 16;  // +y up in the picture
+      io::fill_rect(img, x * scale, v0, x * scale + scale - 1, v0 + scale - 1, color);
+    });
+  };
+  if (const auto* bg = cycle.background()) paint(bg->static_occupied(), kBackground);
+  for (size_t r = 0; r < p_.robots().size(); ++r) paint(cycle.warning_zone(int(r)), Rgb8{255, 215, 160});
+  for (size_t r = 0; r < p_.robots().size(); ++r) paint(cycle.danger_zone(int(r)), Rgb8{250, 160, 160});
+  for (size_t r = 0; r < p_.robots().size(); ++r) paint(cycle.robot_posed(int(r)), kRobot);
+  if (!cycle.learning()) {
+    paint(cycle.foreground().unobserved, kUnobserved);
+    paint(cycle.foreground().observed, kObserved);
+  }
+  // sensors
+  for (const auto& s : p_.config().sensors) {
+    const Vec3i v = g.voxel_of(s.T_world_sensor.translation());
+    const int u = std::clamp(v.x(), 0, g.nx() - 1) * scale, vv = (g.ny() - 1 - std::clamp(v.y(), 0, g.ny() - 1)) * scale + 16;
+    io::fill_circle(img, u + scale / 2.0, vv + scale / 2.0, 5, kBlack);
+  }
+  std::string text = fmt::format("top view t={:.2f}s", report.time_s);
+  for (size_t r = 0; r < report.robots.size(); ++r)
+    text += fmt::format("  {} {}", p_.config().robots[r].id, command_name(report.robots[r].command));
+  io::draw_text(img, 3, 12, text, kBlack, 11.0);
+  return img;
+}
+
+void Pictures::write_cycle(const std::filesystem::path& dir, const std::string& stem, const SafetyCycle& cycle,
+                           const DepthFrame* frame, const CycleReport& report) {
+  io::write_png(dir / (stem + "_view.png"), sensor_view(cycle, frame, report));
+  io::write_png(dir / (stem + "_top.png"), top_view(cycle, report));
+}
+
+void Pictures::write_timeline(const std::filesystem::path& file, const WorkcellConfig& cfg,
+                              const std::vector<TimelineSample>& samples, double warning_distance_m) {
+  if (samples.size() < 2) return;
+  std::vector<Image<Rgb8>> panels;
+  const Rgb8 palette[] = {{31, 119, 180}, {214, 39, 40}, {44, 160, 44}, {148, 103, 189}};
+  {
+    io::PlotSpec spec;
+    spec.title = "Robot commands";
+    spec.x_label = "time [s]";
+    spec.height_px = 260;
+    spec.y_min = -0.3;
+    spec.y_max = 2.3;
+    spec.y_ticks = {{0, "RUN"}, {1, "SLOW"}, {2, "HALT"}};
+    std::vector<io::Series> series;
+    for (size_t r = 0; r < cfg.robots.size(); ++r) {
+      io::Series s;
+      s.label = cfg.robots[r].id;
+      s.style = io::Style::step;
+      s.color = palette[r % 4];
+      for (const auto& t : samples) {
+        s.x.push_back(t.time_s);
+        s.y.push_back(t.command[r] + 0.04 * double(r));
+      }
+      series.push_back(std::move(s));
+    }
+    panels.push_back(io::render_line_plot(spec, series));
+  }
+  {
+    io::PlotSpec spec;
+    spec.title = "Separation: nearest person to danger zone";
+    spec.x_label = "time [s]";
+    spec.y_label = "distance [m]";
+    spec.height_px = 300;
+    spec.y_min = 0.0;
+    spec.h_lines = {{warning_distance_m, "safety radius", Rgb8{200, 60, 60}}};
+    std::vector<io::Series> series;
+    for (size_t r = 0; r < cfg.robots.size(); ++r) {
+      io::Series s;
+      s.label = cfg.robots[r].id;
+      s.color = palette[r % 4];
+      for (const auto& t : samples) {
+        s.x.push_back(t.time_s);
+        s.y.push_back(t.separation_m[r]);
+      }
+      series.push_back(std::move(s));
+    }
+    panels.push_back(io::render_line_plot(spec, series));
+  }
+  io::write_png(file, io::stack_vertical(panels));
+}
+
+}  // namespace cellguard::runtime
