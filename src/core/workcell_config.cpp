@@ -256,6 +256,8 @@ WorkcellConfig load_workcell_text(std::string_view yaml_text, std::string_view s
   WorkcellConfig c;
   c.source_name = std::string(source_name);
   c.content_hash = fnv1a64(yaml_text);
+  c.source_text = std::string(yaml_text);
+  c.base_dir = base_dir;
   auto version = m.required("version");
   c.version = version.integer();
   if (c.version != 1) version.fail_expected("1 (the only supported version)");

@@ -148,6 +148,8 @@ struct WorkcellConfig {
   std::vector<RobotConfig> robots;
 
   std::string source_name;      // file name used in messages
+  std::string source_text;      // the YAML it was loaded from (recordings store it)
+  std::filesystem::path base_dir;  // where its relative paths resolve
   uint64_t content_hash = 0;    // FNV-1a of the config text (plus overrides)
 
   GridGeometry grid() const { return GridGeometry(bounds_min_m, bounds_max_m, voxel_size_m); }
