@@ -5,8 +5,9 @@
 //   T_r = timing.sensor_period_s + timing.processing_latency_s   (reaction time)
 //   T_s = timing.robot_stop_time_s                               (stopping time)
 //   S_h = people.max_speed_m_s · (T_r + T_s)   human motion until the robot is at rest
-//   S_r = v_r · T_r                            robot motion during the reaction time
+//   S_r = robot motion during the reaction time: given, or v_r · T_r
 //   S_s = robot stopping distance: given, or v_r · T_s / 2 (constant deceleration)
+//   (robot/danger_zone.hpp's StoppingDistance supplies both as path-length bounds)
 //   C   = people.intrusion_allowance_m         intrusion distance (ISO 13855 C)
 //   Z_d = people.measurement_uncertainty_m     person position uncertainty
 //   Z_r = robot position uncertainty (robot model / voxelisation), given per robot
@@ -22,6 +23,7 @@ struct RobotMotionTerms {
   double speed_m_s = 0.0;              // v_r: fastest robot point towards people
   double stop_distance_m = -1.0;       // S_s; negative: v_r · T_s / 2
   double position_uncertainty_m = 0.0; // Z_r
+  double reaction_distance_m = -1.0;   // S_r; negative: v_r · T_r
 };
 
 struct ProtectiveSeparation {

@@ -215,7 +215,10 @@ TEST(ProtectiveSeparation, MapsConfigToIsoTerms) {
   EXPECT_NEAR(s.Z_r_m, 0.02, 1e-12);
   EXPECT_NEAR(s.total_m(), 0.64 + 0.15 + 0.125 + 0.05 + 0.02, 1e-12);
   EXPECT_NEAR(s.person_part_m(), safety_radius_m(cfg.people, cfg.timing), 1e-12);
-  EXPECT_NEAR(protective_separation(cfg.timing, cfg.people, {1.0, 0.3, 0.0}).S_s_m, 0.3, 1e-12);
+  const ProtectiveSeparation given = protective_separation(cfg.timing, cfg.people, {1.0, 0.3, 0.0, 0.2});
+  EXPECT_NEAR(given.S_s_m, 0.3, 1e-12);
+  EXPECT_NEAR(given.S_r_m, 0.2, 1e-12);
+  EXPECT_NEAR(given.robot_part_m(), 0.5, 1e-12);
 }
 
 }  // namespace
