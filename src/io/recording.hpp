@@ -96,6 +96,9 @@ class RecordingWriter {
  public:
   // Creates dir (it must not exist or be empty) and parses the workcell text (ConfigError if bad).
   RecordingWriter(const std::filesystem::path& dir, std::string_view workcell_yaml, RecordingWriterOptions options = {});
+  // The workcell a run was loaded with: its source_text and base_dir, and its voxel size if it
+  // was overridden after loading (options left at their defaults are filled from cfg).
+  RecordingWriter(const std::filesystem::path& dir, const WorkcellConfig& cfg, RecordingWriterOptions options = {});
   ~RecordingWriter();  // closes if still open; errors are logged, never thrown
   RecordingWriter(const RecordingWriter&) = delete;
   RecordingWriter& operator=(const RecordingWriter&) = delete;

@@ -100,6 +100,24 @@ RecordingWriter::RecordingWriter(const fs::path& dir, std::string_view workcell_
   if (!robots_.empty()) fs::create_directories(dir_ / "robots");
 }
 
+namespace {
+
+RecordingWriterOptions options_for(const WorkcellConfig& cfg, RecordingWriterOptions options) {
+  if (cfg.source_text.empty())
+    throw std::invalid_argument("RecordingWriter: the workcell config has no source_text (load it with load_workcell_*)");
+  if (options.workcell_base_dir.empty()) options.workcell_base_dir = cfg.base_dir;
+  if (!options.voxel_size_m) {
+    const WorkcellConfig as_loaded = load_workcell_text(cfg.source_text, cfg.source_name, cfg.base_dir);
+    if (as_loaded.voxel_size_m != cfg.voxel_size_m) options.voxel_size_m = cfg.voxel_size_m;
+  }
+  return options;
+}
+
+}  // namespace
+
+RecordingWriter::RecordingWriter(const fs::path& dir, const WorkcellConfig& cfg, RecordingWriterOptions options)
+    : RecordingWriter(dir, cfg.source_text, options_for(cfg, std::move(options))) {}
+
 RecordingWriter::~RecordingWriter() {
   try {
     close();
