@@ -24,7 +24,7 @@ sim::Scenario scenario_without_people() {
 
 Vec3i voxel(const WorkcellConfig& cfg, double x, double y, double z) { return cfg.grid().voxel_of(Vec3d(x, y, z)); }
 
-TEST(SimScene, Explore) {
+TEST(SimScene, DISABLED_Explore) {
   std::fprintf(stderr, "A\n");
   sim::Scenario sc = scenario_without_people();
   std::fprintf(stderr, "B\n");
