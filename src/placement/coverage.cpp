@@ -1,0 +1,130 @@
+#include "placement/coverage.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace cellguard::placement {
+
+void count_at_least(std::span<const BitGrid* const> observed, std::span<BitGrid> ge) {
+  for (BitGrid& g : ge) g.clear();
+  if (ge.empty()) return;
+  const int64_t words = ge[0].word_count();
+  const int planes = int(ge.size());
+  for (const BitGrid* o : observed) {
+    if (o->geometry() != ge[0].geometry()) throw std::invalid_argument("count_at_least: grid geometries differ");
+    const uint64_t* src = o->words();
+    // Highest plane first so that each sensor adds at most one to a voxel's count.
+    for (int k = planes - 1; k >= 1; --k) {
+      uint64_t* dst = ge[size_t(k)].words();
+      const uint64_t* below = ge[size_t(k - 1)].words();
+      for (int64_t i = 0; i < words; ++i) dst[i] |= below[i] & src[i];
+    }
+    uint64_t* first = ge[0].words();
+    for (int64_t i = 0; i < words; ++i) first[i] |= src[i];
+  }
+}
+
+namespace {
+
+std::vector<const BitGrid*> enabled_grids(const PoseSample& p, std::span<const char> enabled) {
+  std::vector<const BitGrid*> out;
+  for (size_t s = 0; s < p.observed.size(); ++s)
+    if (enabled.empty() || enabled[s]) out.push_back(&p.observed[s]);
+  return out;
+}
+
+}  // namespace
+
+CoverageStats coverage_stats(const LayoutObservations& obs, std::span<const char> enabled) {
+  if (obs.poses.empty()) throw std::invalid_argument("coverage_stats: no pose samples");
+  if (!enabled.empty() && int(enabled.size()) != obs.sensor_count())
+    throw std::invalid_argument("coverage_stats: enabled has the wrong size");
+  const GridGeometry& g = obs.grid();
+  CoverageStats st;
+  st.voxel_m3 = g.voxel_size_m() * g.voxel_size_m() * g.voxel_size_m();
+  st.monitored_m3 = double(g.voxel_count()) * st.voxel_m3;
+
+  // Domain: not static, and free of robots at one sample at least.
+  BitGrid robot_always(g);
+  robot_always.fill_all();
+  for (const PoseSample& p : obs.poses) robot_always &= p.robots;
+  BitGrid domain(g);
+  domain.fill_all();
+  domain.and_not(obs.static_occupied);
+  domain.and_not(robot_always);
+
+  std::vector<BitGrid> min_ge(kMaxRedundancy, domain);  // AND over samples of (ge | robots)
+  std::vector<BitGrid> ge(kMaxRedundancy, BitGrid(g));
+  BitGrid tmp(g);
+  double warning_m3_sum = 0.0, wua_sum = 0.0;
+  int64_t warning_ge[kMaxRedundancy + 1] = {0, 0, 0, 0};
+  for (const PoseSample& p : obs.poses) {
+    const std::vector<const BitGrid*> grids = enabled_grids(p, enabled);
+    count_at_least(grids, ge);
+    for (int k = 0; k < kMaxRedundancy; ++k) {
+      tmp.copy_from(ge[size_t(k)]);
+      tmp |= p.robots;
+      min_ge[size_t(k)] &= tmp;
+    }
+    // This sample's warning zone where a person could be.
+    BitGrid zone = p.warning;
+    zone.and_not(obs.static_occupied);
+    zone.and_not(p.robots);
+    const int64_t zone_voxels = zone.count();
+    st.warning_voxels += zone_voxels;
+    warning_m3_sum += double(zone_voxels) * st.voxel_m3;
+    for (int k = 0; k < kMaxRedundancy; ++k) warning_ge[k + 1] += zone.count_and(ge[size_t(k)]);
+    zone.and_not(ge[0]);
+    const double wua = double(zone.count_and(obs.accessible)) * st.voxel_m3;
+    wua_sum += wua;
+    st.warning_unobserved_accessible_m3_max = std::max(st.warning_unobserved_accessible_m3_max, wua);
+  }
+  const int64_t domain_voxels = domain.count();
+  st.domain_m3 = double(domain_voxels) * st.voxel_m3;
+  for (int k = 1; k <= kMaxRedundancy; ++k)
+    st.share_ge[k] = domain_voxels ? double(min_ge[size_t(k - 1)].count()) / double(domain_voxels) : 0.0;
+  tmp.copy_from(domain);
+  tmp.and_not(min_ge[0]);
+  st.unobserved_m3 = double(tmp.count()) * st.voxel_m3;
+  st.unobserved_accessible_m3 = double(tmp.count_and(obs.accessible)) * st.voxel_m3;
+  const double n = double(obs.poses.size());
+  st.warning_m3_mean = warning_m3_sum / n;
+  st.warning_unobserved_accessible_m3_mean = wua_sum / n;
+  for (int k = 1; k <= kMaxRedundancy; ++k)
+    st.warning_share_ge[k] = st.warning_voxels ? double(warning_ge[k]) / double(st.warning_voxels) : 0.0;
+  st.warning_ge2_voxels = warning_ge[2];
+  return st;
+}
+
+std::vector<SensorContribution> single_fault_view(const LayoutObservations& obs, const CoverageStats& all) {
+  std::vector<SensorContribution> out;
+  const int n = obs.sensor_count();
+  std::vector<char> enabled(size_t(n), 1);
+  for (int s = 0; s < n; ++s) {
+    enabled[size_t(s)] = 0;
+    SensorContribution c;
+    c.sensor = s;
+    c.without = coverage_stats(obs, enabled);
+    c.exclusive_m3 = (all.share_ge[1] - c.without.share_ge[1]) * all.domain_m3;
+    c.warning_ge2_lost = all.warning_share_ge[2] - c.without.warning_share_ge[2];
+    out.push_back(c);
+    enabled[size_t(s)] = 1;
+  }
+  return out;
+}
+
+void min_count_grid(const LayoutObservations& obs, Grid<uint8_t>& out, std::span<const char> enabled) {
+  const GridGeometry& g = obs.grid();
+  if (out.geometry() != g) out = Grid<uint8_t>(g);
+  out.fill(kNotInDomain);
+  std::vector<uint8_t> count(size_t(g.voxel_count()));
+  for (const PoseSample& p : obs.poses) {
+    std::fill(count.begin(), count.end(), uint8_t(0));
+    for (const BitGrid* o : enabled_grids(p, enabled))
+      o->for_each_set([&](int x, int y, int z) { ++count[size_t(g.index(x, y, z))]; });
+    p.robots.for_each_set([&](int x, int y, int z) { count[size_t(g.index(x, y, z))] = kNotInDomain; });
+    for (int64_t i = 0; i < g.voxel_count(); ++i) out[i] = std::min(out[i], count[size_t(i)]);
+  }
+}
+
+}  // namespace cellguard::placement

@@ -1,0 +1,52 @@
+#pragma once
+// Evaluating a sensor layout: static scene voxels, accessibility, and per robot pose sample
+// what every sensor observes with the robots posed there.
+#include <functional>
+#include <span>
+#include <vector>
+
+#include "core/workcell_config.hpp"
+#include "placement/coverage.hpp"
+#include "placement/observation.hpp"
+
+namespace cellguard::placement {
+
+// Where the robots are at one pose sample (robot_samples.hpp builds them from the robot
+// models; tests by hand). Default-constructed (empty) grids mean "no robot".
+struct RobotSample {
+  BitGrid robots;   // posed occupancy, union over robots
+  BitGrid warning;  // warning zones, union over robots
+};
+
+// The scene with the robots at sample k (static scene + posed robots). Samples are visited
+// in order, one at a time, so an implementation may re-pose one scene (sim::World).
+using SceneAtSample = std::function<const RayScene&(int sample)>;
+
+struct EvaluateOptions {
+  // Pixel stride of the rendered depth images; 0 = automatic: the largest stride at which
+  // neighbouring rays stay within half a voxel of each other everywhere in the grid
+  // (stride_for_spacing), so no voxel slips between rays. 1 = every pixel.
+  int pixel_stride = 0;
+};
+
+int pixel_stride_for(const SensorView& sensor, const GridGeometry& grid, const EvaluateOptions& options);
+
+// The static part, independent of the sensors: scene voxels and accessibility.
+struct StaticAnalysis {
+  BitGrid static_occupied;
+  BitGrid accessible;
+};
+StaticAnalysis analyse_static(const RayScene& static_scene, const GridGeometry& grid,
+                              std::span<const AccessFace> access_faces);
+
+// What every sensor observes at every sample (samples.size() >= 1).
+LayoutObservations evaluate_layout(const SceneAtSample& scene_at, const StaticAnalysis& statics,
+                                   std::span<const SensorView> sensors, std::span<const RobotSample> samples,
+                                   const EvaluateOptions& options = {});
+
+// A SceneAtSample for a fixed scene (no robots, or robots already in it).
+inline SceneAtSample fixed_scene(const RayScene& scene) {
+  return [&scene](int) -> const RayScene& { return scene; };
+}
+
+}  // namespace cellguard::placement
