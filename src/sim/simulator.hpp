@@ -45,6 +45,8 @@ class Simulator : public FrameSource {
   double period_s() const override { return world_->workcell().timing.sensor_period_s; }
 
   const GroundTruth& truth() const { return truth_; }
+  // Closed loop: the safety system's command for robot r, effective from t_s (see World).
+  void command_robot(int robot, double t_s, double speed_factor) { world_->command_robot(robot, t_s, speed_factor); }
   const World& world() const { return *world_; }
   const Scenario& scenario() const { return world_->scenario(); }
   int cycle_count() const;  // cycles in the scenario's duration

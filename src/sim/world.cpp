@@ -74,6 +74,10 @@ World::World(Scenario scenario) : scenario_(std::move(scenario)) {
   const GridGeometry grid = wc.grid();
   for (const auto& rc : wc.robots) robots_.push_back(RobotModel::load(rc, grid));
   trajectories_.resize(robots_.size());
+  {
+    const double stop_s = scenario_.workcell.timing.robot_stop_time_s;
+    warps_.assign(robots_.size(), TimeWarp(stop_s > 0 ? 1.0 / stop_s : 1e6));
+  }
   rest_q_.resize(robots_.size());
   for (size_t r = 0; r < robots_.size(); ++r) {
     const RobotModel& model = robots_[r];
@@ -201,7 +205,14 @@ void World::robot_state(int robot, double t_s, std::span<double> q, std::span<do
     }
     return;
   }
-  tr.at(t_s, q, qd);
+  const TimeWarp& warp = warps_[size_t(robot)];
+  tr.at(warp.tau(t_s), q, qd);
+  const double speed = warp.speed(t_s);
+  for (size_t j = 0; j < qd.size(); ++j) qd[j] *= speed;
+}
+
+void World::command_robot(int robot, double t_s, double speed_factor) {
+  warps_[size_t(robot)].command(t_s, speed_factor);
 }
 
 Pose3d World::object_pose(int object, double t_s) const {

@@ -15,6 +15,7 @@
 #include "sim/robot_program.hpp"
 #include "sim/scenario.hpp"
 #include "sim/scene.hpp"
+#include "sim/time_warp.hpp"
 
 namespace cellguard::sim {
 
@@ -35,6 +36,10 @@ class World {
 
   // True joint state of robot r at time t (q, qd: dof entries). Allocation-free.
   void robot_state(int robot, double t_s, std::span<double> q, std::span<double> qd) const;
+  // Closed loop: from t_s on, robot r's program advances at `speed_factor` (1 run, 0 halt),
+  // reached at a bounded rate so the robot stops within timing.robot_stop_time_s
+  // (sim/time_warp.hpp). Times before the latest command keep their states.
+  void command_robot(int robot, double t_s, double speed_factor);
   PersonState person_state(int person, double t_s) const { return timelines_[size_t(person)].at(t_s); }
   HumanDims person_dims(int person) const { return HumanDims(scenario_.people[size_t(person)].height_m); }
   // World pose of scene object o at time t (static objects: constant).
@@ -54,6 +59,7 @@ class World {
   MaterialLibrary materials_;
   std::vector<RobotModel> robots_;
   std::vector<JointTrajectory> trajectories_;    // per robot (empty trajectory: at rest)
+  std::vector<TimeWarp> warps_;                  // per robot: commanded program speed
   std::vector<std::vector<double>> rest_q_;      // per robot, when there is no program
   std::vector<PersonTimeline> timelines_;
   std::vector<std::string> object_names_;
