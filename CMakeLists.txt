@@ -63,3 +63,8 @@ endif()
 if(TARGET test_background)
   target_link_libraries(test_background PRIVATE cellguard_sim)
 endif()
+
+# `cellguard bench fusion` runs OctoMap head to head (bench/fusion_harness.hpp).
+if(TARGET cellguard_app)
+  target_link_libraries(cellguard_app PRIVATE cellguard_octomap)
+endif()

@@ -17,8 +17,13 @@ int run_cli(int argc, char** argv) {
   app.require_subcommand(1);
   CommandResult result;
   register_run(app, result);
+  register_record(app, result);
+  register_replay(app, result);
   register_validate(app, result);
   register_config(app, result);
+  register_bench(app, result);
+  register_eval(app, result);
+  register_placement(app, result);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

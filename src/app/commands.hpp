@@ -17,6 +17,11 @@ struct CommandResult {
 void register_validate(CLI::App& app, CommandResult& result);
 void register_config(CLI::App& app, CommandResult& result);
 void register_run(CLI::App& app, CommandResult& result);
+void register_record(CLI::App& app, CommandResult& result);
+void register_replay(CLI::App& app, CommandResult& result);
+void register_bench(CLI::App& app, CommandResult& result);  // bench <stage>
+void register_eval(CLI::App& app, CommandResult& result);   // eval sensors|fusion|detection|zones
+void register_placement(CLI::App& app, CommandResult& result);  // placement [FILE] [--suggest N]
 
 // Parses argv and runs the chosen command; never throws.
 int run_cli(int argc, char** argv);

@@ -56,6 +56,9 @@ int64_t filter_mixed_pixels(const SensorConfig& s, const MixedPixelFilterParams&
   if (removed && (removed->width() != in.width() || removed->height() != in.height()))
     throw std::invalid_argument("filter_mixed_pixels: mask size differs from input");
   const DepthRange range = DepthRange::of(s);
+  // T(d) is evaluated per pixel: hoist the constant part of mixed_pixel_jump_m.
+  const double slope = std::tan(p.max_incidence_deg * M_PI / 180.0) / std::min(s.intrinsics.fx, s.intrinsics.fy);
+  const double noise = p.noise_sigmas * std::sqrt(2.0);
   static constexpr int kAxes[4][2] = {{1, 0}, {0, 1}, {1, 1}, {1, -1}};
   int64_t n_removed = 0;
   for (int v = 0; v < in.height(); ++v)
@@ -63,7 +66,7 @@ int64_t filter_mixed_pixels(const SensorConfig& s, const MixedPixelFilterParams&
       const float z = in.at(u, v);
       bool drop = false;
       if (range.valid(z)) {
-        const float jump = float(mixed_pixel_jump_m(s, p, z));
+        const float jump = float(std::max(p.min_jump_m, z * slope + noise * depth_sigma_m(s, z)));
         for (const auto& a : kAxes) drop = drop || in_gap(in, range, u, v, z, jump, a[0], a[1]);
       }
       out.at(u, v) = range.valid(z) && !drop ? z : 0.0f;

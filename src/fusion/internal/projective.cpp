@@ -175,9 +175,10 @@ void splat_row(const FusionModel& m, int sensor, int v, SensorBuffers& buf) {
     if (!(d > 0.0f)) continue;
     const Vec3f r = row_base + du * (float(u) - s.cx);  // grid units per metre of depth
     const float b = s.band(d);
-    // Samples along [d - b, d + b] no more than half a voxel apart.
+    // Samples along [d - b, d + b] at most one voxel apart (a voxel the band only clips
+    // at a corner may be missed; the ray-cast reference marks it).
     const float len = 2.0f * b * r.norm();
-    const int n = int(len * 2.0f) + 2;
+    const int n = int(len) + 2;
     const float dz = 2.0f * b / float(n - 1);
     for (int i = 0; i < n; ++i) {
       const Vec3f p = eye_g + r * (d - b + dz * float(i));
