@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "robot/internal/bit_ops.hpp"
 
@@ -81,49 +82,57 @@ void make_samples(const Stage& s, const GridGeometry& mg, RobotData& d) {
 
 class Sweeper {
  public:
-  Sweeper(const RobotModel& m, RobotData& d) : m_(m), d_(d), g_(d.model_geometry) {}
+  Sweeper(RobotData& d)
+      : d_(d), g_(d.model_geometry), words_(d.hits.words()), wpr_(d.hits.words_per_row()),
+        dims_(g_.dims().cast<float>()) {}
 
   void set_stage(const Stage& s) {
     s_ = s;
     make_samples(s_, g_, d_);
-    // Distance a point at distance 1 m from the axis moves per sample index.
+    // How far a point 1 m from the axis moves per sample index.
     per_index_ = s_.n ? s_.width / s_.n : 0.0;
   }
 
+  // Samples the point's motion so that it moves at most step_m between samples: the
+  // stride over the stage's samples follows the point's own lever arm.
   void sweep(const Vec3f& p_world) {
-    int stride = s_.n;
-    if (!s_.prismatic && s_.n > 0) {
+    int stride = 1;
+    if (!s_.prismatic) {
       const double move = axis_distance(s_, p_world.cast<double>()) * per_index_;
-      if (move > 0) {
-        const double ratio = s_.step_m / move;
-        stride = ratio >= s_.n ? s_.n : int(std::bit_floor(unsigned(std::max(ratio, 1.0))));
-      }
-    } else if (s_.prismatic) {
-      stride = 1;
+      const double ratio = move > 0 ? s_.step_m / move : double(s_.n);
+      stride = ratio >= s_.n ? std::max(s_.n, 1) : std::max(int(ratio), 1);
     }
-    if (stride < 1) stride = 1;
     for (int i = 0; i < s_.n; i += stride) hit(i, p_world);
     hit(s_.n, p_world);
   }
 
-  Box hit_box = robot_internal::empty_box();
+  Box box() const {
+    if (lo_.x() > hi_.x()) return robot_internal::empty_box();
+    return {lo_.x(), lo_.y(), lo_.z(), hi_.x(), hi_.y(), hi_.z()};
+  }
   int64_t outside = 0;
 
  private:
   void hit(int i, const Vec3f& p) {
-    const Vec3f f = d_.sample_T[size_t(i)].leftCols<3>() * p + d_.sample_T[size_t(i)].col(3);
-    const int x = int(std::floor(f.x())), y = int(std::floor(f.y())), z = int(std::floor(f.z()));
-    if (!g_.contains(x, y, z)) {
-      ++outside;
+    const auto& M = d_.sample_T[size_t(i)];
+    const Vec3f f = M.leftCols<3>() * p + M.col(3);  // model-cell units
+    if (!((f.array() >= 0.f).all() && (f.array() < dims_.array()).all())) {
+      ++outside;  // cannot happen: the grid holds the robot's reach (tests check)
       return;
     }
-    d_.hits.set(x, y, z);
-    robot_internal::grow(hit_box, x, y, z);
+    const Vec3i v = f.cast<int>();  // truncation == floor for f >= 0
+    words_[(int64_t(v.y()) + int64_t(g_.ny()) * v.z()) * wpr_ + (v.x() >> 6)] |= 1ull << (v.x() & 63);
+    lo_ = lo_.cwiseMin(v);
+    hi_ = hi_.cwiseMax(v);
   }
 
-  const RobotModel& m_;
   RobotData& d_;
   const GridGeometry& g_;
+  uint64_t* words_;
+  int64_t wpr_;
+  Vec3f dims_;
+  Vec3i lo_ = Vec3i::Constant(std::numeric_limits<int>::max());
+  Vec3i hi_ = Vec3i::Constant(std::numeric_limits<int>::min());
   Stage s_;
   double per_index_ = 0;
 };
@@ -175,7 +184,7 @@ Stage make_stage(const RobotModel& model, const RobotData& d, int link) {
 // its joint's interval into the accumulator of `dst_slot`.
 void sweep_link(const RobotModel& model, RobotData& d, int link, int dst_slot) {
   const Stage s = make_stage(model, d, link);
-  Sweeper sw(model, d);
+  Sweeper sw(d);
   sw.set_stage(s);
   const Eigen::Isometry3f T = d.T_world_link[size_t(link)].cast<float>();
   const VoxelModel& vm = model.links()[size_t(link)].voxels;
@@ -190,15 +199,22 @@ void sweep_link(const RobotModel& model, RobotData& d, int link, int dst_slot) {
     const GridGeometry& g = d.model_geometry;
     const Vec3f o = (g.origin_m() + Vec3d::Constant(0.5 * g.voxel_size_m())).cast<float>();
     const float c = float(g.voxel_size_m());
+    // Only the outer boundary of the children's swept volume needs sweeping: fill its
+    // cavities first so that their walls are not swept as well.
+    Box& box = d.slot_box[size_t(src)];
+    box = robot_internal::expand(box, 1, g);
+    robot_internal::fill_cavities(d.slots[size_t(src)], box, d.tmp);
+    robot_internal::clear_box(d.tmp, box);
     robot_internal::for_each_boundary(d.slots[size_t(src)], d.slot_box[size_t(src)], [&](int x, int y, int z) {
       sw.sweep(o + c * Vec3f(float(x), float(y), float(z)));
     });
     robot_internal::clear_box(d.slots[size_t(src)], d.slot_box[size_t(src)]);
     d.slot_box[size_t(src)] = robot_internal::empty_box();
   }
-  const Box written = robot_internal::dilate26_or(d.hits, sw.hit_box, d.tmp, d.slots[size_t(dst_slot)]);
+  d.sweep_outside += sw.outside;
+  const Box written = robot_internal::dilate26_or(d.hits, sw.box(), d.tmp, d.slots[size_t(dst_slot)]);
   robot_internal::unite(d.slot_box[size_t(dst_slot)], written);
-  robot_internal::clear_box(d.hits, sw.hit_box);
+  robot_internal::clear_box(d.hits, sw.box());
 }
 
 }  // namespace
@@ -207,6 +223,7 @@ void swept_zone(const RobotModel& model, std::span<const double> q, std::span<co
                 double horizon_s, RobotData& data, BitGrid& out) {
   forward_kinematics(model, q, data);
   joint_intervals(model, q, qd, horizon_s, data);
+  data.sweep_outside = 0;
   for (size_t s = 0; s < data.slots.size(); ++s) {
     robot_internal::clear_box(data.slots[s], data.slot_box[s]);
     data.slot_box[s] = robot_internal::empty_box();

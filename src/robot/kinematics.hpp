@@ -39,7 +39,8 @@ struct RobotData {
   BitGrid tmp;                                // model res: dilation scratch
   BitGrid coarse;                             // fused res: zone before the cavity fill
   BitGrid outside;                            // fused res: flood-fill scratch
-  std::vector<Eigen::Matrix<float, 3, 4>> sample_T;  // per sample: world affine
+  std::vector<Eigen::Matrix<float, 3, 4>> sample_T;  // per sample: world -> model cells
+  int64_t sweep_outside = 0;                  // samples that fell outside the grid (a bug if > 0)
 };
 
 // Fills data.T_world_link (world includes the model's base pose) and data.joint_q.

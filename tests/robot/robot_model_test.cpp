@@ -29,7 +29,8 @@ TEST(RobotModel, AllSixRobotsLoadWithTheirStructure) {
     EXPECT_EQ(int(m.links().size()), e.links) << e.name;
     for (size_t k = 1; k < m.links().size(); ++k) EXPECT_LT(m.links()[k].parent, int(k)) << "parents first";
     for (const Link& l : m.links()) {
-      if (!l.mesh.empty()) EXPECT_GT(l.voxels.points_m.size(), 0u) << e.name << " " << l.name;
+      if (l.mesh.empty()) continue;
+      EXPECT_GT(l.voxels.points_m.size(), 0u) << e.name << " " << l.name;
     }
     EXPECT_GT(m.reach_bound_m(), 0.5) << e.name;
   }
