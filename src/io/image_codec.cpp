@@ -89,6 +89,26 @@ Image<Rgb8> read_rgb_image(const std::filesystem::path& file) {
   return copy_rows<Rgb8>(rgb);
 }
 
+Image<uint32_t> read_label_image(const std::filesystem::path& file) {
+  const cv::Mat m = decode(file);
+  Image<uint32_t> out(m.cols, m.rows);
+  if (m.type() == CV_8UC1 || m.type() == CV_16UC1) {
+    cv::Mat wide;
+    m.convertTo(wide, CV_32S);
+    for (int v = 0; v < m.rows; ++v)
+      for (int u = 0; u < m.cols; ++u) out.at(u, v) = uint32_t(wide.at<int32_t>(v, u));
+    return out;
+  }
+  if (m.type() != CV_8UC4)
+    throw ConfigError(fmt::format("{}: expected an 8/16-bit grey or 8-bit RGBA label image, got {}", file.string(), describe_mat(m)));
+  for (int v = 0; v < m.rows; ++v)
+    for (int u = 0; u < m.cols; ++u) {
+      const auto& p = m.at<cv::Vec4b>(v, u);  // OpenCV order: B, G, R, A
+      out.at(u, v) = (uint32_t(p[2]) << 24) | (uint32_t(p[1]) << 16) | (uint32_t(p[0]) << 8) | uint32_t(p[3]);
+    }
+  return out;
+}
+
 std::optional<PngHeader> read_png_header(const std::filesystem::path& file) {
   // PNG signature (8 bytes), IHDR length (4), "IHDR" (4), width (4), height (4), depth, colour type.
   std::ifstream in(file, std::ios::binary);
@@ -117,6 +137,17 @@ void write_png(const std::filesystem::path& file, const Image<uint8_t>& image) {
 
 void write_png(const std::filesystem::path& file, const Image<uint16_t>& image) {
   encode(file, wrap(image, CV_16UC1));
+}
+
+void write_label_png(const std::filesystem::path& file, const Image<uint32_t>& labels) {
+  if (labels.empty()) throw std::invalid_argument("write_label_png: empty image");
+  cv::Mat m(labels.height(), labels.width(), CV_8UC4);
+  for (int v = 0; v < labels.height(); ++v)
+    for (int u = 0; u < labels.width(); ++u) {
+      const uint32_t l = labels.at(u, v);
+      m.at<cv::Vec4b>(v, u) = cv::Vec4b(uint8_t(l >> 8), uint8_t(l >> 16), uint8_t(l >> 24), uint8_t(l));
+    }
+  encode(file, m);
 }
 
 }  // namespace cellguard::io

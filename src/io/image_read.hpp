@@ -16,6 +16,9 @@ Image<uint16_t> read_u16_image(const std::filesystem::path& file);
 Image<uint8_t> read_gray8_image(const std::filesystem::path& file);
 // An 8-bit colour image (PNG, ...), channels in R, G, B order.
 Image<Rgb8> read_rgb_image(const std::filesystem::path& file);
+// A ground-truth label image: 8- or 16-bit grey (the value is the label) or 8-bit RGBA
+// holding a 32-bit label big-endian (label = R << 24 | G << 16 | B << 8 | A; write_label_png).
+Image<uint32_t> read_label_image(const std::filesystem::path& file);
 
 // The size and sample format a PNG declares in its IHDR chunk, read without decoding
 // (so a recording can check thousands of frames at open time). nullopt: not a PNG.

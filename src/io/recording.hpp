@@ -5,7 +5,7 @@
 //   sensors/<id>/frames.csv      sequence,timestamp_s,depth_file,intensity_file[,label_file]
 //   sensors/<id>/depth/*.png     16-bit depth in millimetres, 0 = invalid (TUM convention)
 //   sensors/<id>/intensity/*.png 8-bit intensity / amplitude (optional per frame)
-//   sensors/<id>/labels/*.png    16-bit ground-truth labels (optional per frame)
+//   sensors/<id>/labels/*.png    ground-truth labels, 16-bit grey or 32-bit as RGBA (optional per frame)
 //   robots/<id>.csv              time_s,robot,q0..q(n-1),qd0..qd(n-1)
 //   cycles.csv                   optional: which frame / state each cycle delivered
 //   ground_truth/*               optional extra files
@@ -109,7 +109,8 @@ class RecordingWriter {
   // std::invalid_argument for a bad sensor index, a size that is not the sensor's
   // resolution, or a timestamp older than the sensor's previous frame.
   int write_frame(const DepthFrame& frame);
-  int write_frame(const DepthFrame& frame, const Image<uint16_t>& labels);
+  int write_frame(const DepthFrame& frame, const Image<uint16_t>& labels);  // 16-bit grey label PNG
+  int write_frame(const DepthFrame& frame, const Image<uint32_t>& labels);  // 32-bit labels as RGBA PNG
   // Returns the row in the robot's CSV; q and qd must have the robot's joint count.
   int write_robot_state(int robot, double timestamp_s, std::span<const double> q, std::span<const double> qd);
   // Records one cycle of a live source: writes the frames and states it has not seen yet
@@ -124,6 +125,8 @@ class RecordingWriter {
  private:
   struct SensorLog;
   struct RobotLog;
+  template <class Label>
+  int write_frame_impl(const DepthFrame& frame, const Image<Label>* labels);
   std::filesystem::path dir_;
   std::string workcell_yaml_;
   RecordingWriterOptions options_;
@@ -154,7 +157,7 @@ class RecordingSource : public FrameSource {
   // Row of index().sensors[sensor].frames delivered in the last cycle, -1 if none.
   int current_frame(int sensor) const { return delivered_[size_t(sensor)]; }
   // Ground-truth labels of that frame; false when it has none.
-  bool current_labels(int sensor, Image<uint16_t>& labels) const;
+  bool current_labels(int sensor, Image<uint32_t>& labels) const;
   void rewind();
 
  private:

@@ -111,17 +111,22 @@ RecordedSensor read_sensor(const YamlValue& v, const WorkcellConfig& wc, const f
 std::string display_of(const fs::path& p) { return p.lexically_normal().string(); }
 
 // Checks that an image file exists and, if it is a PNG, that its header matches.
+// Accepted PNG sample formats: {bit depth, colour type}.
+struct PngFormat {
+  int bit_depth, color_type;
+  bool operator==(const PngFormat&) const = default;
+};
+
 void check_image(const fs::path& file, const CsvFile& f, const CsvRow& row, std::string_view column, int width,
-                 int height, std::initializer_list<int> bit_depths) {
+                 int height, std::initializer_list<PngFormat> formats, std::string_view expected) {
   std::error_code ec;
   if (!fs::is_regular_file(file, ec)) internal::csv_fail(f, row, column, fmt::format("file not found: {}", file.string()));
   const auto h = read_png_header(file);
   if (!h) return;  // TIFF / PGM: checked when decoded
-  const bool depth_ok = std::find(bit_depths.begin(), bit_depths.end(), h->bit_depth) != bit_depths.end();
-  if (h->color_type != 0 || !depth_ok)
+  if (std::find(formats.begin(), formats.end(), PngFormat{h->bit_depth, h->color_type}) == formats.end())
     internal::csv_fail(f, row, column,
-                       fmt::format("{}: expected a {}-bit grey PNG, got bit depth {} colour type {}", file.string(),
-                                   *bit_depths.begin(), h->bit_depth, h->color_type));
+                       fmt::format("{}: expected {}, got a PNG of bit depth {} colour type {}", file.string(), expected,
+                                   h->bit_depth, h->color_type));
   if (h->width_px != width || h->height_px != height)
     internal::csv_fail(f, row, column,
                        fmt::format("{}: expected {}x{} (the sensor's resolution), got {}x{}", file.string(), width,
@@ -153,9 +158,12 @@ void read_frames(RecordedSensor& s) {
     fr.depth_file = resolve(row.fields[2]);
     fr.intensity_file = resolve(row.fields[3]);
     if (ncol == 5) fr.label_file = resolve(row.fields[4]);
-    check_image(fr.depth_file, f, row, "depth_file", w, h, {16});
-    if (!fr.intensity_file.empty()) check_image(fr.intensity_file, f, row, "intensity_file", w, h, {8});
-    if (!fr.label_file.empty()) check_image(fr.label_file, f, row, "label_file", w, h, {16, 8});
+    check_image(fr.depth_file, f, row, "depth_file", w, h, {{16, 0}}, "a 16-bit grey PNG");
+    if (!fr.intensity_file.empty())
+      check_image(fr.intensity_file, f, row, "intensity_file", w, h, {{8, 0}}, "an 8-bit grey PNG");
+    if (!fr.label_file.empty())
+      check_image(fr.label_file, f, row, "label_file", w, h, {{16, 0}, {8, 0}, {8, 6}},
+                  "a 16/8-bit grey or 8-bit RGBA (32-bit label) PNG");
     s.frames.push_back(std::move(fr));
   }
 }

@@ -95,19 +95,16 @@ bool RecordingSource::next(CycleInput& in) {
   return true;
 }
 
-bool RecordingSource::current_labels(int sensor, Image<uint16_t>& labels) const {
+bool RecordingSource::current_labels(int sensor, Image<uint32_t>& labels) const {
   const int row = delivered_[size_t(sensor)];
   if (row < 0) return false;
   const RecordedFrame& rf = index_.sensors[size_t(sensor)].frames[size_t(row)];
   if (rf.label_file.empty()) return false;
-  const auto header = read_png_header(rf.label_file);
-  if (header && header->bit_depth == 8) {  // 8-bit label PNGs are allowed: widen
-    const Image<uint8_t> l8 = read_gray8_image(rf.label_file);
-    labels = Image<uint16_t>(l8.width(), l8.height());
-    for (int64_t p = 0; p < l8.size(); ++p) labels[p] = l8[p];
-  } else {
-    labels = read_u16_image(rf.label_file);
-  }
+  labels = read_label_image(rf.label_file);
+  const SensorConfig& cal = index_.sensors[size_t(sensor)].calibration;
+  if (labels.width() != cal.width_px || labels.height() != cal.height_px)
+    throw ConfigError(fmt::format("{}: expected {}x{} (resolution of sensor '{}'), got {}x{}", rf.label_file.string(),
+                                  cal.width_px, cal.height_px, cal.id, labels.width(), labels.height()));
   return true;
 }
 

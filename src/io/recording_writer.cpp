@@ -6,6 +6,7 @@
 #include <fstream>
 #include <set>
 #include <stdexcept>
+#include <type_traits>
 
 #include "core/config_error.hpp"
 #include "io/depth_image.hpp"
@@ -126,9 +127,16 @@ RecordingWriter::~RecordingWriter() {
   }
 }
 
-int RecordingWriter::write_frame(const DepthFrame& frame) { return write_frame(frame, Image<uint16_t>{}); }
+int RecordingWriter::write_frame(const DepthFrame& frame) { return write_frame_impl<uint16_t>(frame, nullptr); }
+int RecordingWriter::write_frame(const DepthFrame& frame, const Image<uint16_t>& labels) {
+  return write_frame_impl(frame, &labels);
+}
+int RecordingWriter::write_frame(const DepthFrame& frame, const Image<uint32_t>& labels) {
+  return write_frame_impl(frame, &labels);
+}
 
-int RecordingWriter::write_frame(const DepthFrame& f, const Image<uint16_t>& labels) {
+template <class Label>
+int RecordingWriter::write_frame_impl(const DepthFrame& f, const Image<Label>* labels) {
   if (closed_) throw std::logic_error("RecordingWriter: write after close");
   if (f.sensor < 0 || size_t(f.sensor) >= sensors_.size())
     throw std::invalid_argument(fmt::format("RecordingWriter: sensor index {} out of range (workcell has {})", f.sensor, sensors_.size()));
@@ -140,7 +148,7 @@ int RecordingWriter::write_frame(const DepthFrame& f, const Image<uint16_t>& lab
   };
   check_size(f.depth_m.width(), f.depth_m.height(), "depth image");
   if (!f.intensity.empty()) check_size(f.intensity.width(), f.intensity.height(), "intensity image");
-  if (!labels.empty()) check_size(labels.width(), labels.height(), "label image");
+  if (labels && !labels->empty()) check_size(labels->width(), labels->height(), "label image");
   SensorLog& log = sensors_[size_t(f.sensor)];
   if (!std::isfinite(f.timestamp_s) || (!log.rows.empty() && f.timestamp_s < log.rows.back().timestamp_s))
     throw std::invalid_argument(fmt::format("RecordingWriter: sensor '{}' frame timestamp {} is not finite or older than the previous one",
@@ -152,9 +160,12 @@ int RecordingWriter::write_frame(const DepthFrame& f, const Image<uint16_t>& lab
     row.intensity = fmt::format("intensity/{:06d}.png", k);
     write_png(dir_ / log.folder / row.intensity, f.intensity);
   }
-  if (!labels.empty()) {
+  if (labels && !labels->empty()) {
     row.labels = fmt::format("labels/{:06d}.png", k);
-    write_png(dir_ / log.folder / row.labels, labels);
+    if constexpr (std::is_same_v<Label, uint32_t>)
+      write_label_png(dir_ / log.folder / row.labels, *labels);
+    else
+      write_png(dir_ / log.folder / row.labels, *labels);
   }
   log.rows.push_back(std::move(row));
   return int(k);

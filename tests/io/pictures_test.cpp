@@ -51,6 +51,22 @@ TEST(Pictures, PngRoundTripKeepsChannelOrderAndSize) {
   fs::remove_all(dir);
 }
 
+TEST(Pictures, ThirtyTwoBitLabelsRoundTripLosslessly) {
+  const fs::path dir = test::fresh_temp_dir("labels");
+  std::mt19937 rng(5);
+  Image<uint32_t> labels(23, 17);
+  for (int64_t i = 0; i < labels.size(); ++i) labels[i] = uint32_t(rng());
+  labels[0] = 0, labels[1] = 0xffffffffu, labels[2] = 0x000000ffu;  // alpha byte extremes
+  write_label_png(dir / "l.png", labels);
+  EXPECT_TRUE(read_label_image(dir / "l.png") == labels);
+  Image<uint16_t> l16(4, 4, 40000);
+  write_png(dir / "l16.png", l16);
+  EXPECT_EQ(read_label_image(dir / "l16.png").at(3, 3), 40000u);
+  write_png(dir / "rgb.png", Image<Rgb8>(4, 4));
+  EXPECT_THROW(read_label_image(dir / "rgb.png"), ConfigError);
+  fs::remove_all(dir);
+}
+
 TEST(Pictures, FilledCircleColoursExactlyThePixelsInside) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> c(-10.0, 70.0), r(0.0, 25.0);

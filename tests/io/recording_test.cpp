@@ -101,9 +101,14 @@ Truth write_synthetic(const fs::path& dir, uint32_t seed) {
       // Irrational-looking times: exactness must not rely on short decimals.
       const double ts = 0.0137 * (s + 1) + n * period + jitter(rng) + 1e-12 * n;
       t.frames[size_t(s)].push_back(random_frame(rng, s, wc.sensors[size_t(s)], 1000 + uint64_t(n), ts));
-      if (n % 3 == 0) {
+      if (n % 3 == 0 && s == 0) {  // 16-bit labels
         Image<uint16_t> labels(wc.sensors[size_t(s)].width_px, wc.sensors[size_t(s)].height_px, uint16_t(n));
         labels.at(0, 0) = 65535;
+        w.write_frame(t.frames[size_t(s)].back(), labels);
+      } else if (n % 3 == 0) {  // 32-bit labels (the simulator's kind | object | part)
+        Image<uint32_t> labels(wc.sensors[size_t(s)].width_px, wc.sensors[size_t(s)].height_px, uint32_t(n));
+        labels.at(0, 0) = 0xfedcba98u;
+        labels.at(2, 0) = 0x03001002u;
         w.write_frame(t.frames[size_t(s)].back(), labels);
       } else {
         w.write_frame(t.frames[size_t(s)].back());
@@ -172,7 +177,7 @@ TEST(Recording, ReplayDeliversLatestFrameAtOrBeforeEachCycle) {
   CycleInput in;
   int cycles = 0, label_checks = 0;
   Image<float> expected;
-  Image<uint16_t> labels;
+  Image<uint32_t> labels;
   while (src.next(in)) {
     const double t = src.index().cycles.start_s + cycles * 0.05;
     ASSERT_EQ(in.cycle, cycles);
@@ -202,8 +207,11 @@ TEST(Recording, ReplayDeliversLatestFrameAtOrBeforeEachCycle) {
       ASSERT_EQ(src.current_labels(s, labels), want % 3 == 0);
       if (want % 3 == 0) {
         ++label_checks;
-        EXPECT_EQ(labels.at(0, 0), 65535);
-        EXPECT_EQ(labels.at(1, 0), uint16_t(want));
+        EXPECT_EQ(labels.at(0, 0), s == 0 ? 65535u : 0xfedcba98u);
+        EXPECT_EQ(labels.at(1, 0), uint32_t(want));
+        if (s == 1) {
+          EXPECT_EQ(labels.at(2, 0), 0x03001002u);
+        }
       }
     }
     const int want = latest_at<RecordedJointState>(truth.states, t, [](const RecordedJointState& s) { return s.timestamp_s; });
@@ -435,7 +443,7 @@ TEST(Recording, ValidationNamesFileAndKeyPath) {
   expect_error(d, {"b.png", "expected 640x480 (the sensor's resolution), got 320x240"});
   d = fresh();  // 8-bit PNG where a 16-bit depth PNG belongs
   write_png(d / "kinect" / "b.png", Image<uint8_t>(640, 480, 10));
-  expect_error(d, {"b.png", "expected a 16-bit grey PNG"});
+  expect_error(d, {"b.png", "expected a 16-bit grey PNG, got a PNG of bit depth 8 colour type 0"});
   d = fresh();  // wrong size in a TIFF: only decoding can tell, next() reports it
   fs::copy_file(test::shared_depth_dir() / "pcl_openni_grabber" / "frame_20121214T142255.814212_depth.tiff", d / "kinect" / "c.tiff");
   replace_in_file(d / "cell.yaml", "width_px: 640, height_px: 480", "width_px: 640, height_px: 400");
