@@ -207,7 +207,6 @@ TEST(StoppingDistance, FastestPointAndSeparationTerms) {
   EXPECT_GT(s.reaction_distance_m, s.fastest_point_speed_m_s * (timing.sensor_period_s + timing.processing_latency_s) * 0.99);
   EXPECT_GT(s.stopping_distance_m, 0.0);
   // An upper bound: every sampled trajectory point moves less than it.
-  ZonePropertyOptions o;
   const double bound = s.total_m();
   RobotData d2(m);
   forward_kinematics(m, q, d2);
