@@ -20,7 +20,7 @@
 namespace cellguard {
 
 struct MixedPixelFilterParams {
-  double max_incidence_deg = 80.0;  // steeper surfaces count as jumps
+  double max_incidence_deg = 75.0;  // steeper surfaces count as jumps
   double noise_sigmas = 3.0;        // jumps must exceed this many sigma of a depth difference
   double min_jump_m = 0.03;
 };

@@ -7,6 +7,7 @@
 
 #include "../fusion/synthetic_scene.hpp"
 #include "sensors/mixed_pixel_filter.hpp"
+#include "sensors/noise_model.hpp"
 
 namespace cellguard {
 namespace {
@@ -43,7 +44,8 @@ TEST(MixedPixelFilter, PlaneWithoutEdgesLosesNothing) {
   EXPECT_EQ(filter_mixed_pixels(s, {}, r.frame.depth_m, out), 0);
 }
 
-// Person-sized boxes (silhouettes) in front of a wall and over the floor, random poses.
+// Person-sized boxes (silhouettes) in front of a wall and over the floor, random poses,
+// with the range camera's depth noise.
 TEST(MixedPixelFilter, RemovesMostPhantomsOfSilhouettes) {
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> pos(-0.8, 0.8), size(0.25, 0.5), dist(1.5, 3.5);
@@ -56,7 +58,10 @@ TEST(MixedPixelFilter, RemovesMostPhantomsOfSilhouettes) {
       const double x = dist(rng), y = pos(rng), w = size(rng);
       scene.boxes.push_back({{x, y - w / 2, 0.0}, {x + 0.3, y + w / 2, 1.0 + w * 1.6}});
     }
-    const auto r = synthetic::render(s, 0, scene, {.supersample = 3});
+    auto r = synthetic::render(s, 0, scene, {.supersample = 3});
+    std::normal_distribution<double> noise(0.0, 1.0);  // the range camera's own noise model
+    for (int64_t i = 0; i < r.frame.depth_m.size(); ++i)
+      if (r.frame.depth_m[i] > 0) r.frame.depth_m[i] += float(noise(rng) * depth_sigma_m(s, r.frame.depth_m[i]));
     Image<float> out(s.width_px, s.height_px);
     Image<uint8_t> removed(s.width_px, s.height_px);
     filter_mixed_pixels(s, {}, r.frame.depth_m, out, &removed);
