@@ -50,27 +50,26 @@ double band_weight(double wavelength_m, double footprint_m) {
   return std::clamp(wavelength_m / (2.0 * footprint_m) - 1.0, 0.0, 1.0);
 }
 
-// Fractal noise: octaves of halving wavelength, each faded out below the footprint.
+// Fractal noise: four octaves of halving wavelength and equal amplitude, each faded out
+// below the footprint; scaled so the unfiltered pattern has unit standard deviation (value
+// noise alone has about 0.27), so texture_contrast is the pattern's standard deviation.
 double fractal(const Vec3d& p_m, double scale_m, double footprint_m, uint64_t salt) {
-  double sum = 0, norm = 0, wavelength = scale_m, amp = 1.0;
+  double sum = 0, wavelength = scale_m;
   for (int o = 0; o < 4; ++o) {
     const double w = band_weight(wavelength, footprint_m);
-    if (w > 0) sum += w * amp * value_noise(p_m / wavelength, salt + uint64_t(o));
-    norm += amp;
+    if (w > 0) sum += w * value_noise(p_m / wavelength, salt + uint64_t(o));
     wavelength *= 0.5;
-    amp *= 0.5;
   }
-  // Normalise to the full-detail amplitude, so filtering lowers contrast as it should.
-  return sum / norm * 1.6;
+  return sum / (0.27 * 2.0);
 }
 
 double camouflage(const Vec3d& p_m, double scale_m, double footprint_m) {
-  // Blobs: two octaves of noise quantised into four tones; the quantised edge detail fades
-  // with the footprint like any other detail.
+  // Blobs: two octaves of noise quantised into four tones, with fabric detail on top; the
+  // quantised edges fade with the footprint like any other detail.
   const double n = value_noise(p_m / scale_m, 91) + 0.5 * value_noise(p_m / (0.5 * scale_m), 92);
   const double tone = n < -0.3 ? -1.0 : n < 0.0 ? -0.33 : n < 0.3 ? 0.33 : 1.0;
   const double w = band_weight(scale_m, footprint_m);
-  return w * tone + (1.0 - w) * 0.0;
+  return w * tone + 0.6 * fractal(p_m, 0.4 * scale_m, footprint_m, 93);
 }
 
 double stripes(const Vec3d& p_m, double period_m, double footprint_m) {
@@ -96,24 +95,24 @@ const std::vector<Material>& material_presets() {
   // even for black dyes (most dyes are transparent in the near IR), which is why the paper's
   // range camera is "fairly insensitive to clothing"; ir_absorbing models the exceptions.
   static const std::vector<Material> presets = {
-      {"camouflage", 0.34, 0.24, 0.045, Pattern::camouflage, 0.50, 0.0},
-      {"khaki", 0.55, 0.10, 0.05, Pattern::noise, 0.60, 0.0},
+      {"camouflage", 0.38, 0.40, 0.04, Pattern::camouflage, 0.50, 0.0},
+      {"khaki", 0.55, 0.19, 0.04, Pattern::noise, 0.60, 0.0},
       {"black_fabric", 0.05, 0.015, 0.04, Pattern::noise, 0.30, 0.0},
       {"skin", 0.55, 0.04, 0.03, Pattern::noise, 0.55, 0.0},
       {"hair", 0.12, 0.05, 0.01, Pattern::noise, 0.35, 0.0},
       {"shoe", 0.10, 0.03, 0.03, Pattern::noise, 0.25, 0.0},
-      {"grey_cotton", 0.45, 0.07, 0.04, Pattern::noise, 0.55, 0.0},
-      {"denim", 0.25, 0.12, 0.02, Pattern::noise, 0.45, 0.0},
+      {"grey_cotton", 0.45, 0.10, 0.04, Pattern::noise, 0.55, 0.0},
+      {"denim", 0.28, 0.18, 0.03, Pattern::noise, 0.45, 0.0},
       {"metal", 0.60, 0.05, 0.05, Pattern::noise, 0.03, 0.9},
       {"matte_grey", 0.45, 0.03, 0.05, Pattern::noise, 0.45, 0.0},
-      {"concrete", 0.42, 0.20, 0.08, Pattern::noise, 0.40, 0.0},
-      {"cardboard", 0.50, 0.14, 0.06, Pattern::noise, 0.55, 0.0},
+      {"concrete", 0.45, 0.50, 0.05, Pattern::noise, 0.40, 0.0},
+      {"cardboard", 0.50, 0.22, 0.05, Pattern::noise, 0.55, 0.0},
       {"ir_absorbing", 0.08, 0.02, 0.05, Pattern::noise, 0.02, 0.0},
       {"white_paint", 0.85, 0.02, 0.05, Pattern::noise, 0.80, 0.0},
       {"robot_paint", 0.70, 0.04, 0.05, Pattern::noise, 0.65, 0.05},
-      {"plastic_blue", 0.30, 0.08, 0.05, Pattern::noise, 0.45, 0.05},
+      {"plastic_blue", 0.30, 0.05, 0.05, Pattern::noise, 0.45, 0.05},
       {"striped", 0.50, 0.35, 0.04, Pattern::stripes, 0.55, 0.0},
-      {"wood", 0.50, 0.16, 0.06, Pattern::noise, 0.60, 0.0},
+      {"wood", 0.50, 0.28, 0.05, Pattern::noise, 0.60, 0.0},
       {"safety_yellow", 0.75, 0.05, 0.04, Pattern::noise, 0.70, 0.0},
   };
   return presets;

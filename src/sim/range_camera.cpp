@@ -46,8 +46,9 @@ RangeCamera::RangeCamera(const SensorConfig& sensor, const Artifacts& artifacts,
 
 double RangeCamera::return_amplitude(const Material& m, double cos_inc, double range_m) const {
   const double falloff = std::pow(reference_range_m() / std::max(range_m, 0.05), 2);
-  // Specular lobe: strong only near normal incidence (a mirror-like highlight).
-  const double spec = m.specular * 40.0 * std::pow(std::max(cos_inc, 0.0), 60.0);
+  // Specular lobe: a mirror-like highlight only within a few degrees of normal incidence,
+  // where it saturates the pixel; elsewhere the weak diffuse part is all that returns.
+  const double spec = m.specular * 40.0 * std::pow(std::max(cos_inc, 0.0), 2000.0);
   return (m.ir_reflectivity * cos_inc + spec) * falloff;
 }
 

@@ -11,7 +11,7 @@
 namespace cellguard::sim {
 
 namespace {
-// Ceiling lights: mostly from above, a little from the side so vertical faces differ.
+// Diffuse ceiling lights: strong ambient, a key light mostly from above.
 const Vec3d kLight = Vec3d(0.25, 0.15, 1.0).normalized();
 }
 
@@ -70,7 +70,7 @@ void StereoCamera::render(const Scene& scene, const Pose3d& T, uint64_t stream, 
           const double cos_view = std::max(0.2, std::abs(hit.normal_world.dot(dir)));
           const double footprint = hit.distance_m / (fx * cos_view);
           const double albedo = material_albedo(mat, hit.p_local_m, footprint);
-          const double shade = 0.35 + 0.65 * std::max(0.0, hit.normal_world.dot(kLight));
+          const double shade = 0.6 + 0.4 * std::max(0.0, hit.normal_world.dot(kLight));
           gray = float(albedo * shade);
           z = float(hit.distance_m * d_cam.z());
           if (mat.pattern == Pattern::stripes) period = float(fx * mat.texture_scale_m / std::max(double(z), 0.05));
