@@ -1,0 +1,125 @@
+// Robot module benchmarks: posing and worst-case danger zone (every joint at full speed)
+// for the UR10e and the Panda at 5 cm and 2 cm fused voxels, with zone voxel counts.
+#include <benchmark/benchmark.h>
+
+#include <cstdlib>
+#include <map>
+
+#include "robot/danger_zone.hpp"
+#include "robot/occupancy.hpp"
+#include "robot/zone_property.hpp"
+
+namespace cellguard {
+namespace {
+
+const RobotModel& bench_model(const std::string& name, double voxel_m) {
+  static std::map<std::pair<std::string, double>, RobotModel> cache;
+  auto key = std::make_pair(name, voxel_m);
+  auto it = cache.find(key);
+  if (it == cache.end()) {
+    RobotConfig c = robot_config_for(std::filesystem::path(CELLGUARD_SHARED_DIR) / "data/robots" / name / "robot.urdf",
+                                     6.0, name);
+    c.T_world_base = pose_from_xyz_rpy({0, 0, 0.6}, {0, 0, 0});
+    // The paper's testbed: 4 m x 4 m x 2 m.
+    it = cache.emplace(key, RobotModel::load(c, GridGeometry({-2, -2, 0}, {2, 2, 2}, voxel_m))).first;
+  }
+  return it->second;
+}
+
+// A typical working pose and every joint at +v_max.
+void state(const RobotModel& m, std::vector<double>& q, std::vector<double>& qd) {
+  q.assign(size_t(m.dof()), 0.0);
+  qd.assign(size_t(m.dof()), 0.0);
+  for (int d = 0; d < m.dof(); ++d) {
+    const Joint& j = m.joints()[size_t(m.dof_joints()[size_t(d)])];
+    q[size_t(d)] = j.bounded() ? 0.5 * (j.lower + j.upper) + 0.1 * (j.upper - j.lower) : 0.3;
+    qd[size_t(d)] = j.max_velocity;
+  }
+  if (m.urdf_name().rfind("ur", 0) == 0) q = {0.3, -1.2, 1.3, -1.5, -1.57, 0.2};
+}
+
+void BM_Posing(benchmark::State& st, const std::string& name, double voxel_m) {
+  const RobotModel& m = bench_model(name, voxel_m);
+  RobotData d(m);
+  BitGrid out(m.fused_grid());
+  std::vector<double> q, qd;
+  state(m, q, qd);
+  for (auto _ : st) {
+    posed_occupancy(m, q, d, out);
+    benchmark::DoNotOptimize(out.words());
+  }
+  int64_t points = 0;
+  for (const Link& l : m.links()) points += int64_t(l.voxels.points_m.size());
+  st.counters["voxels"] = double(out.count());
+  st.counters["points"] = double(points);
+}
+
+void BM_DangerZone(benchmark::State& st, const std::string& name, double voxel_m) {
+  const RobotModel& m = bench_model(name, voxel_m);
+  RobotData d(m);
+  BitGrid out(m.fused_grid());
+  std::vector<double> q, qd;
+  state(m, q, qd);
+  const TimingConfig timing;
+  for (auto _ : st) {
+    danger_zone(m, timing, q, qd, d, out);
+    benchmark::DoNotOptimize(out.words());
+  }
+  st.counters["zone_voxels"] = double(out.count());
+  st.counters["horizon_s"] = timing.danger_horizon_s();
+}
+
+void BM_WarningZone(benchmark::State& st, const std::string& name, double voxel_m) {
+  const RobotModel& m = bench_model(name, voxel_m);
+  RobotData d(m);
+  BitGrid out(m.fused_grid());
+  std::vector<double> q, qd;
+  state(m, q, qd);
+  const TimingConfig timing;
+  for (auto _ : st) {
+    warning_zone(m, timing, q, qd, d, out);
+    benchmark::DoNotOptimize(out.words());
+  }
+  st.counters["zone_voxels"] = double(out.count());
+}
+
+// The danger-zone safety property on every robot: CELLGUARD_PROPERTY_CASES cases per
+// robot (default 2,000; the docs record a 100,000-case run). Counters: escapes must be 0.
+void BM_ZoneProperty(benchmark::State& st, const std::string& name) {
+  const char* env = std::getenv("CELLGUARD_PROPERTY_CASES");
+  const int64_t cases = env ? std::atoll(env) : 2000;
+  const RobotModel& m = bench_model(name, 0.05);
+  ZonePropertyOptions o;
+  o.profiles_per_state = 20;
+  o.states = int((cases + o.profiles_per_state - 1) / o.profiles_per_state);
+  o.horizon_s = TimingConfig{}.danger_horizon_s();
+  o.seed = 2024;
+  ZonePropertyResult r;
+  for (auto _ : st) r = check_zone_property(m, o);
+  st.counters["cases"] = double(r.cases);
+  st.counters["posed_checks"] = double(r.checks);
+  st.counters["escaped_voxels"] = double(r.escaped_voxels);
+  st.counters["escaping_cases"] = double(r.escaping_cases);
+}
+BENCHMARK_CAPTURE(BM_ZoneProperty, ur5, "ur5")->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_ZoneProperty, ur10, "ur10")->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_ZoneProperty, ur5e, "ur5e")->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_ZoneProperty, ur10e, "ur10e")->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_ZoneProperty, panda, "franka_panda")->Iterations(1)->Unit(benchmark::kSecond);
+BENCHMARK_CAPTURE(BM_ZoneProperty, abb_irb2400, "abb_irb2400")->Iterations(1)->Unit(benchmark::kSecond);
+
+BENCHMARK_CAPTURE(BM_Posing, ur10e_5cm, "ur10e", 0.05)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Posing, panda_5cm, "franka_panda", 0.05)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Posing, ur10e_2cm, "ur10e", 0.02)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_Posing, panda_2cm, "franka_panda", 0.02)->Unit(benchmark::kMicrosecond);
+BENCHMARK_CAPTURE(BM_DangerZone, ur10e_5cm, "ur10e", 0.05)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_DangerZone, panda_5cm, "franka_panda", 0.05)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_DangerZone, ur10e_2cm, "ur10e", 0.02)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_DangerZone, panda_2cm, "franka_panda", 0.02)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_WarningZone, ur10e_5cm, "ur10e", 0.05)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_WarningZone, panda_5cm, "franka_panda", 0.05)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace cellguard
+
+BENCHMARK_MAIN();
