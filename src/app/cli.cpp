@@ -24,6 +24,7 @@ int run_cli(int argc, char** argv) {
   register_bench(app, result);
   register_eval(app, result);
   register_placement(app, result);
+  register_robot(app, result);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

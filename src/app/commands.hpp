@@ -22,6 +22,7 @@ void register_replay(CLI::App& app, CommandResult& result);
 void register_bench(CLI::App& app, CommandResult& result);  // bench <stage>
 void register_eval(CLI::App& app, CommandResult& result);   // eval sensors|fusion|detection|zones
 void register_placement(CLI::App& app, CommandResult& result);  // placement [FILE] [--suggest N]
+void register_robot(CLI::App& app, CommandResult& result);  // robot URDF [--q ...] [--qd ...] [--png F]
 
 // Parses argv and runs the chosen command; never throws.
 int run_cli(int argc, char** argv);
