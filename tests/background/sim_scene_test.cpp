@@ -16,54 +16,115 @@ namespace {
 
 using testing::SimPipeline;
 
-sim::Scenario scenario_without_people() {
+// The default scenario with its worker replaced by a person standing behind the screen
+// from the start (invisible to every sensor), and a short learning phase.
+sim::Scenario scene_with_hidden_person() {
   sim::Scenario s = sim::default_scenario();
   s.people.clear();
+  sim::PersonScript hidden;
+  hidden.id = "hidden";
+  hidden.start_m = Vec2d(-1.6, 0.7);
+  sim::ScriptSegment stand;
+  stand.action = sim::Action::stand;
+  stand.duration_s = 1000.0;
+  hidden.segments.push_back(stand);
+  s.people.push_back(hidden);
+  s.workcell.background.learn_frames = 3;
   return s;
 }
 
-Vec3i voxel(const WorkcellConfig& cfg, double x, double y, double z) { return cfg.grid().voxel_of(Vec3d(x, y, z)); }
+#if defined(__SANITIZE_ADDRESS__)
+constexpr int kRunCycles = 3;  // rendering under ASan is slow; the Release run does more
+#else
+constexpr int kRunCycles = 12;
+#endif
 
-TEST(SimScene, DISABLED_Explore) {
-  std::fprintf(stderr, "A\n");
-  sim::Scenario sc = scenario_without_people();
-  std::fprintf(stderr, "B\n");
-  SimPipeline p(std::move(sc));
-  std::fprintf(stderr, "C\n");
-  const auto t0 = std::chrono::steady_clock::now();
-  const BackgroundModel model = p.learn(p.cfg.background.learn_frames);
-  const auto t1 = std::chrono::steady_clock::now();
-  std::printf("learn %.1f ms, static %ld inacc %ld\n", std::chrono::duration<double, std::milli>(t1 - t0).count(),
-              long(model.static_occupied().count()), long(model.inaccessible_unknown().count()));
-  RobotRemovalMask removal(p.cfg);
-  ShadowTracker tracker(p.cfg);
-  Foreground fg(p.cfg.grid());
-  BitGrid mask(p.cfg.grid()), near(p.cfg.grid());
-  BallDilator near_dilator(p.cfg.grid(), 0.5);
-  double last_t = p.time_s();
-  int64_t largest_near = 0, largest_near_untracked = 0, largest_all = 0;
-  for (int c = 0; c < 200 && p.step(); ++c) {
-    removal.build(p.robots_posed, mask);
-    tracker.update(model, p.occupied, p.free, p.unknown, mask, p.time_s() - last_t, fg);
-    last_t = p.time_s();
-    near_dilator.apply(p.robots_posed, near);
-    BitGrid a(fg.all), b(tracker.untracked().all);
-    a &= near;
-    b &= near;
-    const int64_t la = testing::largest_component(a), lb = testing::largest_component(b);
-    largest_near = std::max(largest_near, la);
-    largest_near_untracked = std::max(largest_near_untracked, lb);
-    largest_all = std::max(largest_all, testing::largest_component(fg.all));
-    if (c % 20 == 0)
-      std::printf("cycle %d t %.2f occ %ld unk %ld fg obs %ld unobs %ld P %ld near tracked %ld untracked %ld pruned %ld\n",
-                  c, p.time_s(), long(p.occupied.count()), long(p.unknown.count()), long(fg.observed.count()),
-                  long(fg.unobserved.count()), long(tracker.possible_people().count()), long(la), long(lb),
-                  long(tracker.last_pruned_voxels()));
+// One simulated run shared by the tests: learn, then kRunCycles tracked cycles.
+class SimScene : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    run_ = std::make_unique<Run>();
+    Run& r = *run_;
+    r.p = std::make_unique<SimPipeline>(scene_with_hidden_person(), sim::SimulatorOptions{true, false});
+    SimPipeline& p = *r.p;
+    r.model = p.learn(p.cfg.background.learn_frames);
+    const GridGeometry g = p.cfg.grid();
+    r.free_share = double(p.free.count()) / double(g.voxel_count());
+    RobotRemovalMask removal(p.cfg);
+    ShadowTracker tracker(p.cfg);
+    Foreground fg(g);
+    BitGrid mask(g), near(g);
+    BallDilator near_dilator(g, 0.5);
+    double last_t = p.time_s();
+    for (int c = 0; c < kRunCycles && p.step(); ++c) {
+      removal.build(p.robots_posed, mask);
+      tracker.update(r.model, p.occupied, p.free, p.unknown, mask, p.time_s() - last_t, fg);
+      last_t = p.time_s();
+      near_dilator.apply(p.robots_posed, near);
+      BitGrid close(fg.all);
+      close &= near;
+      r.largest_near_robot = std::max(r.largest_near_robot, testing::largest_component(close));
+      BitGrid person(p.simulator->truth().person_occupancy.at(0));
+      person.and_not(mask);
+      r.person_voxels = person.count();
+      r.person_in_fg = std::min(r.person_in_fg, double(fg.all.count_and(person)) / double(std::max<int64_t>(1, person.count())));
+      r.person_observed = std::max(r.person_observed, fg.observed.count_and(person));
+    }
+    r.fg = std::make_unique<Foreground>(fg);
+    std::printf("sim scene: free share %.3f, largest fg component within 0.5 m of the robot %ld, hidden person "
+                "%ld voxels, min share in foreground %.3f, max observed %ld\n",
+                r.free_share, long(r.largest_near_robot), long(r.person_voxels), r.person_in_fg,
+                long(r.person_observed));
   }
-  const auto t2 = std::chrono::steady_clock::now();
-  std::printf("run %.1f ms; largest near robot tracked %ld untracked %ld, largest overall %ld\n",
-              std::chrono::duration<double, std::milli>(t2 - t1).count(), long(largest_near),
-              long(largest_near_untracked), long(largest_all));
+  static void TearDownTestSuite() { run_.reset(); }
+  void SetUp() override {
+    // Upstream readiness: with most of the cell unknown (sensors or fusion not yet giving
+    // free space), every test below is meaningless rather than failing for our reason.
+    if (run_->free_share < 0.3)
+      GTEST_SKIP() << "simulated fused grid is " << run_->free_share * 100
+                   << "% free: sim/fusion not yet producing usable free space";
+  }
+  struct Run {
+    std::unique_ptr<SimPipeline> p;
+    BackgroundModel model;
+    std::unique_ptr<Foreground> fg;
+    double free_share = 0;
+    int64_t largest_near_robot = 0;
+    int64_t person_voxels = 0;
+    double person_in_fg = 1.0;
+    int64_t person_observed = 0;
+  };
+  static std::unique_ptr<Run> run_;
+  static Vec3i voxel(double x, double y, double z) { return run_->p->cfg.grid().voxel_of(Vec3d(x, y, z)); }
+};
+std::unique_ptr<SimScene::Run> SimScene::run_;
+
+TEST_F(SimScene, InsideOfTheClosedCrateAndPedestalIsBackground) {
+  EXPECT_TRUE(run_->model.background().test(voxel(-1.3, -1.3, 0.35)));
+  EXPECT_TRUE(run_->model.background().test(voxel(0.0, 0.0, 0.3)));
+}
+
+TEST_F(SimScene, SpaceBehindTheScreenIsAccessibleForeground) {
+  EXPECT_FALSE(run_->model.background().test(voxel(-1.6, 0.4, 1.0)));
+  EXPECT_TRUE(run_->fg->unobserved.test(voxel(-1.6, 0.4, 1.0)));
+}
+
+TEST_F(SimScene, PersonHiddenBehindTheScreenIsForegroundWhereTheyStand) {
+  EXPECT_GT(run_->person_voxels, 100);
+  EXPECT_GE(run_->person_in_fg, 0.95);
+}
+
+TEST_F(SimScene, RobotAloneMakesNoForegroundBlobNearIt) {
+  EXPECT_LT(run_->largest_near_robot, run_->p->cfg.people.min_blob_voxels);
+}
+
+TEST_F(SimScene, LearnedBackgroundFileRoundTrips) {
+  const auto file = std::filesystem::path(CELLGUARD_BINARY_DIR) / "sim_scene_background.cgbg";
+  run_->model.save(file);
+  EXPECT_TRUE(BackgroundModel::load(file, run_->p->cfg) == run_->model);
+  WorkcellConfig other = run_->p->cfg;
+  other.content_hash ^= 0x5a;
+  EXPECT_THROW(BackgroundModel::load(file, other), ConfigError);
 }
 
 }  // namespace
