@@ -1,0 +1,101 @@
+// `cellguard eval sensors|fusion|detection|zones`: the paper's experiments (§IV) and the
+// detection-capability campaign, each writing CSV, PNG plots and summary.md into --out.
+#include <iostream>
+#include <memory>
+
+#include "app/commands.hpp"
+#include "eval/detection_eval.hpp"
+#include "eval/fusion_eval.hpp"
+#include "eval/sensor_eval.hpp"
+#include "eval/zones_eval.hpp"
+
+namespace cellguard::app {
+
+namespace {
+
+struct EvalArgs {
+  std::string out;
+  bool quick = false;
+  uint64_t seed = 1;
+};
+
+CLI::App* add_eval(CLI::App* eval, const std::string& name, const std::string& help, std::shared_ptr<EvalArgs> a) {
+  auto* cmd = eval->add_subcommand(name, help);
+  a->out = "cellguard-out/eval-" + name;
+  cmd->add_option("--out", a->out, "output folder")->capture_default_str();
+  cmd->add_flag("--quick", a->quick, "a small, fast version (tests)");
+  cmd->add_option("--seed", a->seed, "random seed")->capture_default_str();
+  return cmd;
+}
+
+void print_done(const std::string& summary, const std::string& out) {
+  std::cout << summary << "\nwrote " << out << "\n";
+}
+
+}  // namespace
+
+void register_eval(CLI::App& app, CommandResult& result) {
+  auto* eval = app.add_subcommand("eval", "Evaluations: the paper's experiments and a detection campaign");
+  eval->require_subcommand(1);
+
+  auto sa = std::make_shared<EvalArgs>();
+  auto so = std::make_shared<eval::SensorEvalOptions>();
+  auto* sensors = add_eval(eval, "sensors", "Missed pixels by sensor, clothing and action (paper Fig. 8)", sa);
+  sensors->add_option("--repetitions", so->repetitions, "frames per case (0: mode default)");
+  sensors->callback([&result, sa, so] {
+    result.action = [sa, so] {
+      so->quick = sa->quick;
+      so->seed = sa->seed;
+      const auto r = eval::run_sensor_eval(*so);
+      print_done(eval::write_sensor_eval(r, *so, sa->out), sa->out);
+      return int(exit_ok);
+    };
+  });
+
+  auto fa = std::make_shared<EvalArgs>();
+  auto fo = std::make_shared<eval::FusionEvalOptions>();
+  auto* fusion = add_eval(eval, "fusion", "Fused-grid accuracy on a box pulled along a track (paper Fig. 11)", fa);
+  fusion->add_option("--voxel-size", fo->voxel_size_m, "voxel size in metres (0: the workcell's)");
+  fusion->add_option("--static-s", fo->static_s, "seconds per static position (0: mode default)");
+  fusion->callback([&result, fa, fo] {
+    result.action = [fa, fo] {
+      fo->quick = fa->quick;
+      fo->seed = fa->seed;
+      const auto r = eval::run_fusion_eval(*fo);
+      print_done(eval::write_fusion_eval(r, *fo, fa->out), fa->out);
+      return int(exit_ok);
+    };
+  });
+
+  auto da = std::make_shared<EvalArgs>();
+  auto dop = std::make_shared<eval::DetectionEvalOptions>();
+  auto* detection = add_eval(eval, "detection", "Randomized approach trials against a working robot", da);
+  detection->add_option("--trials", dop->trials_per_group, "trials per group (0: mode default)");
+  detection->add_option("--voxel-size", dop->voxel_size_m, "voxel size in metres (0: the workcell's)");
+  detection->callback([&result, da, dop] {
+    result.action = [da, dop] {
+      dop->quick = da->quick;
+      dop->seed = da->seed;
+      dop->out_dir = da->out;
+      const auto r = eval::run_detection_eval(*dop);
+      print_done(eval::write_detection_eval(r, *dop, da->out), da->out);
+      return int(exit_ok);
+    };
+  });
+
+  auto za = std::make_shared<EvalArgs>();
+  auto zo = std::make_shared<eval::ZonesEvalOptions>();
+  auto* zones = add_eval(eval, "zones", "Danger- and safety-zone containment properties, long run", za);
+  zones->add_option("--danger-cases", zo->danger_cases, "cases per robot (0: mode default)");
+  zones->callback([&result, za, zo] {
+    result.action = [za, zo] {
+      zo->quick = za->quick;
+      zo->seed = za->seed;
+      const auto r = eval::run_zones_eval(*zo);
+      print_done(eval::write_zones_eval(r, *zo, za->out), za->out);
+      return int(exit_ok);
+    };
+  });
+}
+
+}  // namespace cellguard::app

@@ -1,0 +1,129 @@
+// The evaluations in tiny quick modes, asserting on their numbers (the full runs and their
+// results are in docs/results.md).
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "eval/detection_eval.hpp"
+#include "eval/fusion_eval.hpp"
+#include "eval/sensor_eval.hpp"
+#include "eval/trial_scene.hpp"
+#include "eval/zones_eval.hpp"
+
+namespace cellguard::eval {
+namespace {
+
+std::filesystem::path out_dir(const std::string& name) {
+  const auto dir = std::filesystem::path(CELLGUARD_BINARY_DIR) / "test-out" / "eval" / name;
+  std::filesystem::remove_all(dir);
+  return dir;
+}
+
+// Stereo needs texture: all-black clothing loses far more of the person than camouflage
+// (paper §IV-A); the range camera, which needs only IR reflectance, much less so.
+TEST(EvalSensors, StereoMissesMoreOnBlackThanOnCamouflage) {
+  SensorEvalOptions o;
+  o.quick = true;
+  o.repetitions = 2;
+  o.actions = {sim::Action::reach, sim::Action::crouch};
+  o.clothing = {"camouflage", "all_black"};
+  o.both_orientations = false;
+  const SensorEvalResult r = run_sensor_eval(o);
+  ASSERT_EQ(r.cases.size(), 2u * 2u * 2u);
+  ASSERT_EQ(r.frames.size(), r.cases.size() * 2u);
+  for (const auto& f : r.frames) {
+    ASSERT_GT(f.pixels.person, 500) << "the person must fill a good part of the image";
+    ASSERT_LE(f.pixels.missed, f.pixels.person);
+  }
+  const auto share = [&](Modality m, const std::string& cl) {
+    return r.share(2, [&](const SensorCase& c) { return c.modality == m && c.clothing == cl; }).mean();
+  };
+  const double stereo_black = share(Modality::stereo, "all_black");
+  const double stereo_camo = share(Modality::stereo, "camouflage");
+  EXPECT_GT(stereo_black, stereo_camo + 0.10) << "black " << stereo_black << " camouflage " << stereo_camo;
+  const double range_black = share(Modality::range, "all_black");
+  const double range_camo = share(Modality::range, "camouflage");
+  EXPECT_LT(std::abs(range_black - range_camo), stereo_black - stereo_camo);
+  const auto dir = out_dir("sensors");
+  const std::string md = write_sensor_eval(r, o, dir);
+  EXPECT_NE(md.find("Against the paper"), std::string::npos);
+  for (const char* f : {"summary.md", "sensor_cases.csv", "sensor_frames.csv", "sensor_holes.csv",
+                        "fig8a_by_clothing.png", "fig8b_by_action.png", "hole_sizes.png"})
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+}
+
+// A box fully in view of the four sensors: the paper's FP and FN measure below 15 %.
+TEST(EvalFusion, FullyVisibleStaticBoxHasLowFalsePositivesAndNegatives) {
+  FusionEvalOptions o;
+  o.quick = true;
+  o.positions = 7;
+  o.static_s = 0.1;  // two cycles per position
+  o.moving = false;
+  const FusionEvalResult r = run_fusion_eval(o);
+  const auto stats = r.static_positions();
+  ASSERT_EQ(stats.size(), 7u);
+  int in_view = 0;
+  for (const auto& p : stats) {
+    if (p.visible < 0.95) continue;
+    ++in_view;
+    EXPECT_LT(p.fp_mean, 0.15) << "x " << p.x_m;
+    EXPECT_LT(p.fn_mean, 0.15) << "x " << p.x_m;
+  }
+  EXPECT_GE(in_view, 3);
+  const auto dir = out_dir("fusion");
+  write_fusion_eval(r, o, dir);
+  for (const char* f : {"summary.md", "fusion_samples.csv", "fusion_positions.csv", "fig11a_false_positive.png",
+                        "fig11b_false_negative.png"})
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+}
+
+// A small campaign within the design speed: no missed violation.
+TEST(EvalDetection, SmallCampaignWithinDesignSpeedHasNoMisses) {
+  DetectionEvalOptions o;
+  o.quick = true;
+  o.seed = 3;
+  o.trials_per_group = 1;
+  o.objects = {TestObject::body, TestObject::human};
+  o.speed_classes = {0};
+  o.occluder_layouts = {0};
+  const auto dir = out_dir("detection");
+  o.out_dir = dir;
+  const DetectionEvalResult r = run_detection_eval(o);
+  ASSERT_EQ(r.trials.size(), 2u);
+  int violating = 0;
+  for (const auto& t : r.trials) {
+    EXPECT_EQ(t.totals.missed_violations, 0) << describe(t.spec);
+    EXPECT_GT(t.cycles, 20);
+    violating += t.totals.true_violations > 0;
+  }
+  EXPECT_GE(violating, 1) << "the trials must actually come close enough to matter";
+  write_detection_eval(r, o, dir);
+  for (const char* f : {"summary.md", "trials.csv", "groups.csv", "detection_delay.png"})
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+}
+
+TEST(EvalZones, QuickPropertyRunsHaveNoEscapes) {
+  ZonesEvalOptions o;
+  o.quick = true;
+  o.robots = {"ur5e", "franka_panda"};
+  o.danger_cases = 64;
+  o.safety_point_cases = 200;
+  o.safety_human_cases = 10;
+  const ZonesEvalResult r = run_zones_eval(o);
+  ASSERT_EQ(r.danger.size(), 2u);
+  for (const auto& d : r.danger) {
+    EXPECT_GE(d.cases, 64);
+    EXPECT_EQ(d.escaped_voxels, 0) << d.robot;
+  }
+  ASSERT_EQ(r.safety.size(), 2u);
+  EXPECT_EQ(r.safety[0].cases, 200);
+  EXPECT_EQ(r.safety[0].escapes, 0);
+  EXPECT_GT(r.safety[1].checks, 0);
+  const auto dir = out_dir("zones");
+  write_zones_eval(r, o, dir);
+  for (const char* f : {"summary.md", "danger_zone.csv", "safety_zone.csv", "zones.png"})
+    EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+}
+
+}  // namespace
+}  // namespace cellguard::eval
