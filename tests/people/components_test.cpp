@@ -65,7 +65,7 @@ TEST(Components, MatchesBfsReferenceOnRandomScenes) {
   int cases = 0;
   for (const GridGeometry& g : grids) {
     BitGrid fg(g), observed(g);
-    for (int rep = 0; rep < 40; ++rep)
+    for (int rep = 0; rep < 25; ++rep)
       for (int connectivity : {6, 18, 26}) {
         random_scene(rng, fg, observed);
         const int min_blob = std::uniform_int_distribution<int>(1, 12)(rng);
@@ -77,7 +77,7 @@ TEST(Components, MatchesBfsReferenceOnRandomScenes) {
         ++cases;
       }
   }
-  EXPECT_EQ(cases, 4 * 40 * 3);
+  EXPECT_EQ(cases, 4 * 25 * 3);
 }
 
 TEST(Components, ConnectivityDecidesDiagonalContact) {

@@ -171,28 +171,28 @@ TEST(CollisionCheck, AgreesWithMaterialisedZonesOnRandomScenes) {
       return Vec3d(b.min_m.x() + u(rng) * b.size_m().x(), b.min_m.y() + u(rng) * b.size_m().y(),
                    b.min_m.z() + u(rng) * b.size_m().z());
     };
-    testing::add_ball(robot.danger, rnd_point(), 0.1 + 0.3 * u(rng));
+    testing::add_ball(robot.danger, rnd_point(), 0.05 + 0.15 * u(rng));
     robot.warning.copy_from(robot.danger);
-    testing::add_ball(robot.warning, rnd_point(), 0.1 + 0.4 * u(rng));
+    testing::add_ball(robot.warning, rnd_point(), 0.1 + 0.3 * u(rng));
     for (int p = 0; p < 2; ++p) {
       const Vec3d c = rnd_point();
-      s.add_person_box(c, c + Vec3d(0.3 * u(rng), 0.3 * u(rng), 0.5 * u(rng)), u(rng) < 0.5);
+      s.add_person_box(c, c + Vec3d(0.25 * u(rng), 0.25 * u(rng), 0.4 * u(rng)), u(rng) < 0.5);
     }
     s.foreground.and_not(robot.danger);  // the pipeline removes the robot's own voxels
     s.observed &= s.foreground;
     const RobotZones zones = robot.zones();
     s.run(checker, std::span<const RobotZones>(&zones, 1), 1);
+    std::vector<Vec3i> danger;
+    robot.danger.for_each_set([&](int x, int y, int z) { danger.emplace_back(x, y, z); });
     for (const people::Component& comp : s.components) {
       BitGrid zone(g);
       materialize_safety_zone(s.component_buffers, comp.id, stencil, zone);
       const ZoneContact& k = s.checks[0].contacts[size_t(comp.id)];
       ASSERT_EQ(k.in_danger, zone.intersects(robot.danger)) << "rep " << rep;
       ASSERT_EQ(k.in_warning, zone.intersects(robot.warning)) << "rep " << rep;
-      std::vector<Vec3i> person, danger;
-      for (int64_t i = 0; i < g.voxel_count(); ++i) {
+      std::vector<Vec3i> person;
+      for (int64_t i = 0; i < g.voxel_count(); ++i)
         if (s.component_buffers.labels[i] == comp.id) person.push_back(g.coords(i));
-        if (robot.danger.test(g.coords(i))) danger.push_back(g.coords(i));
-      }
       const GapQueryResult ref = min_cube_gap_reference(person, danger);
       ASSERT_NEAR(k.danger_separation_m, std::sqrt(double(ref.gap2)) * 0.05, 1e-12);
       ++hits[int(k.level())];

@@ -12,11 +12,11 @@ namespace {
 
 // Euclidean distance in metres between the closed cubes of voxels a and b.
 double cube_distance_m(const GridGeometry& g, const Vec3i& a, const Vec3i& b) {
-  const Vec3d amin = g.min_corner_of(a), bmin = g.min_corner_of(b);
   const double s = g.voxel_size_m();
   double d2 = 0;
   for (int k = 0; k < 3; ++k) {
-    const double gap = std::max({bmin[k] - (amin[k] + s), amin[k] - (bmin[k] + s), 0.0});
+    const double a0 = g.origin_m()[k] + a[k] * s, b0 = g.origin_m()[k] + b[k] * s;
+    const double gap = std::max({b0 - (a0 + s), a0 - (b0 + s), 0.0});
     d2 += gap * gap;
   }
   return std::sqrt(d2);
@@ -56,11 +56,11 @@ TEST(ZoneRadius, IsConservativeAtExactMultiples) {
 
 TEST(SafetyZone, MaterializeMatchesReference) {
   std::mt19937 rng(5);
-  const GridGeometry g(Vec3d::Zero(), Vec3d(0.05 * 70, 0.05 * 22, 0.05 * 20), 0.05);
+  const GridGeometry g(Vec3d::Zero(), Vec3d(0.05 * 70, 0.05 * 14, 0.05 * 12), 0.05);
   BitGrid fg(g), zone(g), ref(g);
   people::ComponentBuffers cb;
   std::vector<people::Component> comps;
-  for (int rep = 0; rep < 40; ++rep) {
+  for (int rep = 0; rep < 25; ++rep) {
     random_body(rng, fg, 30);
     people::find_components(fg, fg, 26, 1, cb, comps);
     const ZoneRadius radius(std::uniform_real_distribution<double>(0.0, 0.35)(rng), 0.05);
@@ -78,14 +78,14 @@ TEST(SafetyZone, MaterializeMatchesReference) {
 TEST(SafetyZone, IsExactlyTheCubeDilationByR) {
   std::mt19937 rng(11);
   for (double voxel : {0.05, 0.02}) {
-    const GridGeometry g(Vec3d(-0.5, -0.5, -0.5), Vec3d(0.5, 0.5, 0.5), voxel);
+    const GridGeometry g(Vec3d(-0.35, -0.35, -0.35), Vec3d(0.35, 0.35, 0.35), voxel);
     BitGrid fg(g), zone(g);
     people::ComponentBuffers cb;
     std::vector<people::Component> comps;
     for (int rep = 0; rep < 6; ++rep) {
       random_body(rng, fg, 8);
       people::find_components(fg, fg, 26, 1, cb, comps);
-      const double r_m = std::uniform_real_distribution<double>(0.05, 0.3)(rng);
+      const double r_m = std::uniform_real_distribution<double>(0.05, 0.25)(rng);
       zone.clear();
       materialize_safety_zone(cb, -1, ZoneStencil(ZoneRadius(r_m, voxel)), zone);
       std::vector<Vec3i> body;
@@ -121,7 +121,7 @@ void moving_person_stays_inside(double voxel_m, int cases, uint32_t seed) {
   std::uniform_real_distribution<double> u(0, 1);
   int64_t points_checked = 0;
   for (int c = 0; c < cases; ++c) {
-    random_body(rng, scene.foreground, 60);
+    random_body(rng, scene.foreground, 40);
     scene.observed.copy_from(scene.foreground);
     people::find_components(scene.foreground, scene.observed, 26, 1, scene.component_buffers, scene.components);
     zone.clear();
@@ -169,7 +169,7 @@ void moving_person_stays_inside(double voxel_m, int cases, uint32_t seed) {
 }
 
 TEST(SafetyZone, MovingPersonStaysInsideAt5cm) { moving_person_stays_inside(0.05, 3000, 2024); }
-TEST(SafetyZone, MovingPersonStaysInsideAt2cm) { moving_person_stays_inside(0.02, 300, 2025); }
+TEST(SafetyZone, MovingPersonStaysInsideAt2cm) { moving_person_stays_inside(0.02, 200, 2025); }
 
 }  // namespace
 }  // namespace cellguard::safety

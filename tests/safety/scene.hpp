@@ -11,23 +11,32 @@
 
 namespace cellguard::safety::testing {
 
+// Calls f(v) for every voxel whose centre may lie in [lo_m, hi_m] (a voxel margin).
+template <class F>
+void for_voxels_near(const GridGeometry& g, const Vec3d& lo_m, const Vec3d& hi_m, F&& f) {
+  const Vec3i lo = (g.voxel_of(lo_m) - Vec3i::Ones()).cwiseMax(Vec3i::Zero());
+  const Vec3i hi = (g.voxel_of(hi_m) + Vec3i::Ones()).cwiseMin(g.dims() - Vec3i::Ones());
+  for (int z = lo.z(); z <= hi.z(); ++z)
+    for (int y = lo.y(); y <= hi.y(); ++y)
+      for (int x = lo.x(); x <= hi.x(); ++x) f(Vec3i(x, y, z));
+}
+
 // Voxels whose centre lies in the box [min_m, max_m].
 inline void add_box(BitGrid& grid, const Vec3d& min_m, const Vec3d& max_m) {
   const GridGeometry& g = grid.geometry();
-  for (int64_t i = 0; i < g.voxel_count(); ++i) {
-    const Vec3i v = g.coords(i);
+  for_voxels_near(g, min_m, max_m, [&](const Vec3i& v) {
     const Vec3d c = g.center_of(v);
     if ((c.array() >= min_m.array()).all() && (c.array() <= max_m.array()).all()) grid.set(v);
-  }
+  });
 }
 
 // Voxels whose centre lies within radius_m of centre_m.
 inline void add_ball(BitGrid& grid, const Vec3d& centre_m, double radius_m) {
   const GridGeometry& g = grid.geometry();
-  for (int64_t i = 0; i < g.voxel_count(); ++i) {
-    const Vec3i v = g.coords(i);
-    if ((g.center_of(v) - centre_m).norm() <= radius_m) grid.set(v);
-  }
+  const Vec3d r = Vec3d::Constant(radius_m);
+  for_voxels_near(g, centre_m - r, centre_m + r, [&](const Vec3i& v) {
+    if ((g.center_of(v) - centre_m).squaredNorm() <= radius_m * radius_m) grid.set(v);
+  });
 }
 
 // One synthetic robot: danger zone a ball whose radius grows with the robot's speed
