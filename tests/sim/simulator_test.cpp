@@ -126,3 +126,52 @@ TEST(Simulator, GroundTruthLabelsAgreeWithDepth) {
 
 }  // namespace
 }  // namespace cellguard::sim
+
+namespace cellguard::sim {
+namespace {
+
+TEST(DefaultScenario, APersonBehindTheScreenIsInvisibleToEverySensor) {
+  Scenario sc = default_scenario();
+  sc.people.clear();
+  // People standing all over the booth behind the U-shaped screen, one crouching in it.
+  int id = 0;
+  for (double x : {-1.85, -1.62})
+    for (double y : {0.12, 0.5, 0.88}) {
+      sc.people.push_back(test::standing_person("hidden" + std::to_string(id), {x, y}, 0.9 * id, Action::stand,
+                                                "camouflage"));
+      ++id;
+    }
+  sc.people.push_back(test::standing_person("crouching", {-1.7, 0.5}, 1.5708, Action::crouch, "camouflage"));
+  Simulator sim(std::move(sc));
+  int seen = 0, other = 0;
+  for (int s = 0; s < 4; ++s) {
+    DepthFrame f;
+    FrameTruth truth;
+    sim.render_frame(s, 1.4, 1, f, &truth);
+    std::vector<int> per_person(sim.scenario().people.size(), 0);
+    for (int64_t i = 0; i < truth.label.size(); ++i) {
+      seen += is_person(truth.label[i]);
+      other += !is_person(truth.label[i]);
+      if (is_person(truth.label[i])) ++per_person[size_t(label_object(truth.label[i]))];
+    }
+    for (size_t p = 0; p < per_person.size(); ++p)
+      EXPECT_EQ(per_person[p], 0) << sim.world().workcell().sensors[size_t(s)].id << " sees " << sim.scenario().people[p].id;
+  }
+  EXPECT_EQ(seen, 0);
+  EXPECT_GT(other, 0);
+}
+
+TEST(DefaultScenario, RobotProgramStaysWithinTheModelLimits) {
+  Simulator sim(default_scenario(), SimulatorOptions{false, false});
+  const RobotModel& model = sim.world().robots()[0];
+  std::vector<double> q(6), qd(6);
+  for (double t = 0; t < 30; t += 0.01) {
+    sim.world().robot_state(0, t, q, qd);
+    EXPECT_TRUE(model.within_limits(q));
+    for (int j = 0; j < 6; ++j)
+      EXPECT_LE(std::abs(qd[size_t(j)]), model.joints()[size_t(model.dof_joints()[size_t(j)])].max_velocity * 0.5 + 1e-9);
+  }
+}
+
+}  // namespace
+}  // namespace cellguard::sim
