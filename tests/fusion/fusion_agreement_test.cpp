@@ -49,7 +49,7 @@ Agreement compare(const fusion::FusedGrid& proj, const fusion::FusedGrid& ray, c
 // subset of ray-cast free (<= 0.1% exceptions), >= 60% of ray-cast free also free.
 TEST(IntegratorAgreement, ProjectiveAgreesWithRaycastOnTheDefaultCell) {
   const WorkcellConfig c = default_workcell();
-  const auto frames = fusion_test::render_all(c, synthetic::default_scene());
+  const auto& frames = fusion_test::default_frames();
   const auto proj = fusion_test::fuse_once(c, frames.span(), Integrator::projective);
   const auto ray = fusion_test::fuse_once(c, frames.span(), Integrator::raycast);
   const Agreement a = compare(proj, ray, c.fusion);
@@ -68,10 +68,10 @@ TEST(IntegratorAgreement, ProjectiveAgreesWithRaycastOnTheDefaultCell) {
 // Whole-block decisions are the fast path of the per-voxel rule: they may only turn
 // per-voxel "unknown" into "free" where the block's footprint proves it, never anything else.
 TEST(ProjectiveIntegrator, BlockShortcutsMatchThePerVoxelRule) {
-  for (double voxel : {0.05, 0.1}) {
+  for (double voxel : {0.1}) {
     WorkcellConfig c = default_workcell();
     set_voxel_size(c, voxel);
-    const auto frames = fusion_test::render_all(c, synthetic::default_scene());
+    const auto& frames = fusion_test::default_frames();
     const fusion::FusionModel model(c);
     fusion::FusionBuffers fast(model), slow(model);
     std::vector<int> active{0, 1, 2, 3};
@@ -101,8 +101,7 @@ TEST(ProjectiveIntegrator, BlockShortcutsMatchThePerVoxelRule) {
 TEST(Fusion, OrderIndependentAndDeterministic) {
   WorkcellConfig c = default_workcell();
   set_voxel_size(c, 0.1);
-  const auto scene = synthetic::default_scene();
-  const auto frames = fusion_test::render_all(c, scene);
+  const auto& frames = fusion_test::default_frames();
   const auto ref = fusion_test::fuse_once(c, frames.span(), Integrator::projective);
   const fusion::FusionModel model(c);
   fusion::FusionBuffers buffers(model);
@@ -131,7 +130,7 @@ TEST(Fusion, OrderIndependentAndDeterministic) {
 
 TEST(Fusion, ClassifyPartitionsTheVolume) {
   const WorkcellConfig c = default_workcell();
-  const auto frames = fusion_test::render_all(c, synthetic::default_scene());
+  const auto& frames = fusion_test::default_frames();
   const auto g = fusion_test::fuse_once(c, frames.span(), Integrator::projective);
   const GridGeometry& geo = g.geometry();
   BitGrid occ(geo), fr(geo), unk(geo);

@@ -65,6 +65,20 @@ inline Frames render_all(const WorkcellConfig& c, const synthetic::Scene& scene)
   return f;
 }
 
+// The default workcell's frames of synthetic::default_scene(), rendered once per test
+// binary (they depend on the sensors and the scene, not on the voxel size).
+inline const Frames& default_frames() {
+  static const Frames* frames = [] {
+    auto* f = new Frames;  // never freed: lives as long as the test binary
+    const WorkcellConfig c = default_workcell();
+    for (size_t i = 0; i < c.sensors.size(); ++i)
+      f->frames.push_back(synthetic::render(c.sensors[i], int(i), synthetic::default_scene()).frame);
+    for (auto& fr : f->frames) f->ptrs.push_back(&fr);
+    return f;
+  }();
+  return *frames;
+}
+
 inline fusion::FusedGrid fuse_once(const WorkcellConfig& c, std::span<const DepthFrame* const> frames,
                                    Integrator integrator) {
   const fusion::FusionModel model(c);

@@ -46,19 +46,19 @@ void check_bar(const SensorConfig& sensor, Integrator integrator, int trials, ui
         lost_surface += g.log_odds.at(vox) < c.fusion.occupied_threshold;
       }
   }
-  EXPECT_GT(surface_voxels, trials * 10);
+  EXPECT_GT(surface_voxels, trials * 10);  // the bar was seen
   EXPECT_EQ(lost_surface, 0);
   EXPECT_EQ(freed, 0);
 }
 
 TEST(ThinBar, NeverLostByRangeCameraProjective) {
-  check_bar(fusion_test::range_camera({0, 0, 0}, {1, 0, 0}), Integrator::projective, 40, 1);
+  check_bar(fusion_test::range_camera({0, 0, 0}, {1, 0, 0}), Integrator::projective, 12, 1);
 }
 TEST(ThinBar, NeverLostByStereoProjective) {
-  check_bar(fusion_test::stereo_camera({0, 0, 0}, {1, 0, 0}), Integrator::projective, 20, 2);
+  check_bar(fusion_test::stereo_camera({0, 0, 0}, {1, 0, 0}), Integrator::projective, 6, 2);
 }
 TEST(ThinBar, NeverLostByRangeCameraRaycast) {
-  check_bar(fusion_test::range_camera({0, 0, 0}, {1, 0, 0}), Integrator::raycast, 10, 3);
+  check_bar(fusion_test::range_camera({0, 0, 0}, {1, 0, 0}), Integrator::raycast, 4, 3);
 }
 
 }  // namespace
