@@ -29,12 +29,16 @@ sim::Scenario scene_with_hidden_person() {
   stand.duration_s = 1000.0;
   hidden.segments.push_back(stand);
   s.people.push_back(hidden);
+#if defined(__SANITIZE_ADDRESS__)
+  s.workcell.background.learn_frames = 2;  // rendering under ASan is slow
+#else
   s.workcell.background.learn_frames = 3;
+#endif
   return s;
 }
 
 #if defined(__SANITIZE_ADDRESS__)
-constexpr int kRunCycles = 3;  // rendering under ASan is slow; the Release run does more
+constexpr int kRunCycles = 2;  // rendering under ASan is slow; the Release run does more
 #else
 constexpr int kRunCycles = 12;
 #endif
