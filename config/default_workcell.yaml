@@ -3,9 +3,12 @@
 # Units are in the key names. `cellguard config dump` prints this file.
 version: 1
 name: paper-testbed
+# The monitored volume ends 0.18 m below the sensors: corner sensors looking down cannot see
+# the layer at their own height, and unseen accessible space counts as possibly a person.
+# The sensors aim at 0.9 m above the centre so that the top of the volume above the robot is seen.
 bounds_m:
   min: [-2.0, -2.0, 0.0]
-  max: [2.0, 2.0, 2.0]
+  max: [2.0, 2.0, 1.8]
 voxel_size_m: 0.05
 
 timing:
@@ -23,6 +26,8 @@ people:
   intrusion_allowance_m: 0.0   # C of ISO 13855
   measurement_uncertainty_m: 0.05   # Z_d of ISO/TS 15066
   track_gate_m: 0.8
+  foot_height_m: 0.3           # people stand on the floor ...
+  max_reach_m: 1.2             # ... and reach at most this far from their feet
 
 safety:
   slow_speed_factor: 0.3
@@ -51,7 +56,7 @@ sensors:
     modality: range
     resolution: {width_px: 176, height_px: 144}
     intrinsics: {fx: 220.0, fy: 231.0, cx: 87.5, cy: 71.5}
-    T_world_sensor: {position_m: [1.95, 1.95, 1.98], look_at_m: [0.0, 0.0, 0.5]}
+    T_world_sensor: {position_m: [1.95, 1.95, 1.98], look_at_m: [0.0, 0.0, 0.9]}
     frame_rate_hz: 30
     phase_s: 0.0
     range_m: {min: 0.1, max: 5.0}
@@ -60,7 +65,7 @@ sensors:
     modality: range
     resolution: {width_px: 176, height_px: 144}
     intrinsics: {fx: 220.0, fy: 231.0, cx: 87.5, cy: 71.5}
-    T_world_sensor: {position_m: [-1.95, -1.95, 1.98], look_at_m: [0.0, 0.0, 0.5]}
+    T_world_sensor: {position_m: [-1.95, -1.95, 1.98], look_at_m: [0.0, 0.0, 0.9]}
     frame_rate_hz: 30
     phase_s: 0.011
     range_m: {min: 0.1, max: 5.0}
@@ -69,7 +74,7 @@ sensors:
     modality: stereo
     resolution: {width_px: 512, height_px: 320}
     intrinsics: {fx: 426.0, fy: 386.0, cx: 255.5, cy: 159.5}
-    T_world_sensor: {position_m: [-1.95, 1.95, 1.98], look_at_m: [0.0, 0.0, 0.5]}
+    T_world_sensor: {position_m: [-1.95, 1.95, 1.98], look_at_m: [0.0, 0.0, 0.9]}
     frame_rate_hz: 30
     phase_s: 0.005
     range_m: {min: 0.5, max: 6.0}
@@ -78,7 +83,7 @@ sensors:
     modality: stereo
     resolution: {width_px: 512, height_px: 320}
     intrinsics: {fx: 426.0, fy: 386.0, cx: 255.5, cy: 159.5}
-    T_world_sensor: {position_m: [1.95, -1.95, 1.98], look_at_m: [0.0, 0.0, 0.5]}
+    T_world_sensor: {position_m: [1.95, -1.95, 1.98], look_at_m: [0.0, 0.0, 0.9]}
     frame_rate_hz: 30
     phase_s: 0.016
     range_m: {min: 0.5, max: 6.0}

@@ -76,6 +76,8 @@ void read_people(YamlValue v, PeopleConfig& p) {
   if (auto x = m.optional("intrusion_allowance_m")) p.intrusion_allowance_m = x->non_negative();
   if (auto x = m.optional("measurement_uncertainty_m")) p.measurement_uncertainty_m = x->non_negative();
   if (auto x = m.optional("track_gate_m")) p.track_gate_m = x->positive();
+  if (auto x = m.optional("foot_height_m")) p.foot_height_m = x->positive();
+  if (auto x = m.optional("max_reach_m")) p.max_reach_m = x->positive();
   m.finish();
 }
 

@@ -99,6 +99,11 @@ struct PeopleConfig {
   double intrusion_allowance_m = 0.0;    // C term of ISO 13855 (reach through a detection zone)
   double measurement_uncertainty_m = 0.05;  // Z_d term of ISO/TS 15066
   double track_gate_m = 0.8;             // max centroid jump for the same track id
+  // People stand on the floor (the volume's bottom face): some part of a person is below
+  // foot_height_m, and no part is farther than max_reach_m horizontally from it. Unobserved
+  // space with observed-free floor all around it cannot hold a person (background/support.hpp).
+  double foot_height_m = 0.3;
+  double max_reach_m = 1.2;              // arm reach while leaning (ISO 13855 reach-over is <= 0.85 m + body)
 };
 
 struct SafetyConfig {

@@ -14,6 +14,7 @@
 #include "background/background_model.hpp"
 #include "background/foreground.hpp"
 #include "background/shadow_tracker.hpp"
+#include "background/support.hpp"
 #include "fusion/fuse.hpp"
 #include "fusion/fused_grid.hpp"
 #include "fusion/fusion_model.hpp"
@@ -109,6 +110,8 @@ class SafetyCycle {
   BitGrid all_robots_, removal_mask_;
   background::RobotRemovalMask removal_;
   background::ShadowTracker shadows_;
+  background::SupportFilter support_;
+  BitGrid possible_feet_;
   background::Foreground foreground_;
   people::ComponentBuffers component_buffers_;
   std::vector<people::Component> components_;
