@@ -1,0 +1,116 @@
+// The default scenario end to end (shortened): the worker walks in, the robot slows and
+// halts, and resumes after they leave; no missed violation, no collision, every output
+// file present and parseable. And a recording of it replays to the same decisions.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "io/recording.hpp"
+#include "runtime/run.hpp"
+#include "sim/scenario.hpp"
+#include "sim/simulator.hpp"
+
+using namespace cellguard;
+using namespace cellguard::runtime;
+
+namespace {
+
+class SimCommands : public RobotCommandSink {
+ public:
+  explicit SimCommands(sim::Simulator& s) : sim_(s) {}
+  void command(int robot, double t_s, double factor) override { sim_.command_robot(robot, t_s, factor); }
+
+ private:
+  sim::Simulator& sim_;
+};
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+}  // namespace
+
+TEST(DefaultScenario, WorkerMakesTheRobotSlowHaltAndResume) {
+  sim::Scenario scenario = sim::default_scenario();
+  Pipeline pipeline(scenario.workcell);
+  sim::Simulator sim(std::move(scenario));
+  SimCommands commands(sim);
+  RunOptions o;
+  o.out_dir = std::filesystem::temp_directory_path() / "cg_default_scenario";
+  std::filesystem::remove_all(o.out_dir);
+  o.quiet = true;
+  o.max_pictures = 4;
+  const RunResult r = run_safety(pipeline, sim, &sim, &commands, o);
+  ASSERT_TRUE(r.has_truth);
+  ASSERT_EQ(r.totals.size(), 1u);
+  const auto& t = r.totals[0];
+  EXPECT_GE(t.slows, 1);
+  EXPECT_GE(t.halts, 1);
+  EXPECT_EQ(r.commands.back()[0], Command::run);
+  EXPECT_EQ(t.missed_violations, 0);
+  EXPECT_EQ(t.collisions, 0);
+  EXPECT_GT(t.true_violations, 0);  // the scenario really brings the worker within reach
+  // outputs present and parseable
+  const auto summary = nlohmann::json::parse(slurp(o.out_dir / "summary.json"));
+  for (const char* key : {"scenario", "cycles", "duration_s", "voxel_size_m", "robots", "ground_truth", "faults",
+                          "latency_ms"})
+    EXPECT_TRUE(summary.contains(key)) << key;
+  EXPECT_EQ(summary["ground_truth"]["missed_violations"], 0);
+  EXPECT_EQ(summary["ground_truth"]["collisions"], 0);
+  for (const char* stage : {"fusion", "background", "people", "safety", "total"})
+    EXPECT_TRUE(summary["latency_ms"][stage].contains("p99")) << stage;
+  std::ifstream ev(o.out_dir / "events.jsonl");
+  int states = 0;
+  for (std::string line; std::getline(ev, line);) {
+    const auto e = nlohmann::json::parse(line);
+    if (e["type"] == "state") ++states;
+  }
+  EXPECT_GE(states, 3);
+  std::ifstream csv(o.out_dir / "cycles.csv");
+  int rows = 0;
+  for (std::string line; std::getline(csv, line);) ++rows;
+  EXPECT_EQ(rows, r.cycles + 1);
+  EXPECT_TRUE(std::filesystem::exists(o.out_dir / "timeline.png"));
+  EXPECT_TRUE(std::filesystem::exists(o.out_dir / "background.bin"));
+  EXPECT_FALSE(std::filesystem::is_empty(o.out_dir / "pictures"));
+}
+
+TEST(DefaultScenario, ReplayGivesTheSameDecisionsCycleForCycle) {
+  sim::Scenario scenario = sim::default_scenario();
+  scenario.duration_s = 12.0;  // long enough for learning, the start-up hold and the worker's approach
+  const auto dir = std::filesystem::temp_directory_path() / "cg_replay_recording";
+  std::filesystem::remove_all(dir);
+  io::RecordingWriterOptions ro;
+  ro.workcell_base_dir = scenario.workcell.base_dir;
+  io::RecordingWriter writer(dir, scenario.workcell.source_text, ro);
+  Pipeline pipeline(scenario.workcell);
+  sim::Simulator sim(std::move(scenario));
+  SimCommands commands(sim);
+  RunOptions o;
+  o.out_dir = std::filesystem::temp_directory_path() / "cg_replay_live";
+  o.quiet = true;
+  o.pictures = false;
+  o.recorder = &writer;
+  const RunResult live = run_safety(pipeline, sim, &sim, &commands, o);
+
+  io::RecordingSource source(dir);
+  Pipeline replay_pipeline(source.workcell());
+  RunOptions ro2;
+  ro2.out_dir = std::filesystem::temp_directory_path() / "cg_replay_replayed";
+  ro2.quiet = true;
+  ro2.pictures = false;
+  const RunResult replayed = run_safety(replay_pipeline, source, nullptr, nullptr, ro2);
+  ASSERT_EQ(replayed.cycles, live.cycles);
+  for (size_t k = 0; k < live.commands.size(); ++k) ASSERT_EQ(replayed.commands[k], live.commands[k]) << "cycle " << k;
+  // and the run was not trivial
+  bool any_stop = false;
+  for (const auto& c : live.commands) any_stop |= c[0] != Command::run;
+  EXPECT_TRUE(any_stop);
+}

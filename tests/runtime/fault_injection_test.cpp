@@ -1,0 +1,155 @@
+// Fail-safe behaviour of the whole cycle: every kind of fault drives the affected robots to
+// HALT within one cycle, emits a fault event with its reason, and the system recovers when
+// healthy again. Runs on the simulator with the default workcell's sensors at reduced
+// resolution (fast), the default scenario's scene and robot program, and nobody in the cell, so without faults the robot runs.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "runtime/run.hpp"
+#include "sim/scenario.hpp"
+#include "sim/simulator.hpp"
+
+using namespace cellguard;
+using namespace cellguard::runtime;
+
+namespace {
+
+WorkcellConfig small_workcell() {
+  WorkcellConfig cfg = sim::default_scenario().workcell;
+  for (auto& s : cfg.sensors) {  // quarter resolution: the same geometry, 16x fewer rays
+    s.width_px /= 4;
+    s.height_px /= 4;
+    s.intrinsics.fx /= 4;
+    s.intrinsics.fy /= 4;
+    s.intrinsics.cx = (s.intrinsics.cx + 0.5) / 4 - 0.5;
+    s.intrinsics.cy = (s.intrinsics.cy + 0.5) / 4 - 0.5;
+  }
+  cfg.timing.cycle_deadline_s = 5.0;  // sanitizer builds are slow; the overrun test sets its own
+  return cfg;
+}
+
+struct FaultRun {
+  RunResult result;
+  std::vector<nlohmann::json> events;
+};
+
+// Runs `cycles` cycles of an empty cell; faults are injected in cycles [from, to).
+FaultRun run_with(const std::string& name, int cycles, int from, int to, std::function<void(CycleInput&)> input_hook,
+                  StageHook stage_hook = {}, double deadline_s = 5.0) {
+  WorkcellConfig cfg = small_workcell();
+  cfg.timing.cycle_deadline_s = deadline_s;
+  // The default scenario's cell (closed pedestal, bins, screen, box) and robot program,
+  // with nobody inside and the sensors at quarter resolution.
+  sim::Scenario scenario = sim::default_scenario();
+  scenario.workcell = cfg;
+  scenario.people.clear();
+  scenario.duration_s = cycles * cfg.timing.sensor_period_s;
+  Pipeline pipeline(scenario.workcell);
+  sim::Simulator sim(std::move(scenario));
+  RunOptions o;
+  o.out_dir = std::filesystem::temp_directory_path() / ("cg_fault_" + name);
+  std::filesystem::remove_all(o.out_dir);
+  o.quiet = true;
+  o.pictures = std::getenv("CG_PICS") != nullptr;
+  o.max_cycles = cycles;
+  int k = 0;
+  o.input_hook = [&, input_hook](CycleInput& in) {
+    k = in.cycle;
+    if (input_hook && in.cycle >= from && in.cycle < to) input_hook(in);
+  };
+  if (stage_hook)
+    o.stage_hook = [&, stage_hook](Stage s) {
+      if (k >= from && k < to) stage_hook(s);
+    };
+  FaultRun r;
+  r.result = run_safety(pipeline, sim, &sim, nullptr, o);
+  std::ifstream ev(o.out_dir / "events.jsonl");
+  for (std::string line; std::getline(ev, line);) r.events.push_back(nlohmann::json::parse(line));
+  return r;
+}
+
+void expect_halt_then_recovery(const FaultRun& r, int from, int to, const std::string& kind) {
+  const auto& c = r.result.commands;
+  ASSERT_GT(int(c.size()), to + 12);
+  // Healthy before the fault: learning, the start-up hold, then RUN.
+  EXPECT_EQ(c[size_t(from - 1)][0], Command::run) << kind;
+  // HALT within one cycle of the fault's onset, for as long as it lasts.
+  for (int k = from; k < to; ++k) EXPECT_EQ(c[size_t(k)][0], Command::halt) << kind << " cycle " << k;
+  // Recovers once healthy (after the resume hold).
+  EXPECT_EQ(c.back()[0], Command::run) << kind;
+  bool found = false;
+  for (const auto& e : r.events)
+    if (e["type"] == "fault" && e["kind"] == kind) {
+      found = true;
+      EXPECT_FALSE(e["reason"].get<std::string>().empty());
+      EXPECT_GE(e["cycle"].get<int>(), from);
+      EXPECT_LE(e["cycle"].get<int>(), from + 1);
+    }
+  EXPECT_TRUE(found) << "no fault event of kind " << kind;
+}
+
+constexpr int kCycles = 60, kFrom = 30, kTo = 34;
+
+}  // namespace
+
+TEST(FaultInjection, DroppedSensor) {
+  auto r = run_with("dropped", kCycles, kFrom, kTo, [](CycleInput& in) { in.sensors[2].present = false; });
+  expect_halt_then_recovery(r, kFrom, kTo, "missing_frame");
+}
+
+TEST(FaultInjection, FrozenRepeatedFrame) {
+  auto frozen = std::make_shared<DepthFrame>();
+  auto r = run_with("frozen", kCycles, kFrom - 1, kTo, [frozen](CycleInput& in) {
+    auto& f = in.sensors[0].frame;
+    if (frozen->depth_m.empty()) {
+      *frozen = f;  // the first affected cycle delivers it once, normally
+      return;
+    }
+    f.depth_m = frozen->depth_m;  // then the same image again and again with fresh timestamps
+  });
+  expect_halt_then_recovery(r, kFrom, kTo, "frozen_frame");
+}
+
+TEST(FaultInjection, NaNFrame) {
+  auto r = run_with("nan", kCycles, kFrom, kTo, [](CycleInput& in) { in.sensors[1].frame.depth_m[100] = NAN; });
+  expect_halt_then_recovery(r, kFrom, kTo, "invalid_frame");
+}
+
+TEST(FaultInjection, StaleTimestamps) {
+  auto r = run_with("stale", kCycles, kFrom, kTo, [](CycleInput& in) { in.sensors[3].frame.timestamp_s -= 0.5; });
+  expect_halt_then_recovery(r, kFrom, kTo, "stale_frame");
+}
+
+TEST(FaultInjection, WrongFrameSize) {
+  auto r = run_with("size", kCycles, kFrom, kTo,
+                    [](CycleInput& in) { in.sensors[0].frame.depth_m = Image<float>(7, 5, 1.0f); });
+  expect_halt_then_recovery(r, kFrom, kTo, "invalid_frame");
+}
+
+TEST(FaultInjection, MissingRobotState) {
+  auto r = run_with("robot", kCycles, kFrom, kTo, [](CycleInput& in) { in.robots[0].present = false; });
+  expect_halt_then_recovery(r, kFrom, kTo, "robot_state");
+}
+
+TEST(FaultInjection, StageThrows) {
+  auto r = run_with("throw", kCycles, kFrom, kTo, {}, [](Stage s) {
+    if (s == Stage::people) throw std::runtime_error("injected failure");
+  });
+  expect_halt_then_recovery(r, kFrom, kTo, "stage_exception");
+}
+
+TEST(FaultInjection, Overrun) {
+  auto r = run_with(
+      "overrun", kCycles, kFrom, kTo, {},
+      [](Stage s) {
+        if (s == Stage::safety) std::this_thread::sleep_for(std::chrono::milliseconds(1300));
+      },
+      1.2);
+  expect_halt_then_recovery(r, kFrom, kTo, "overrun");
+}
