@@ -278,11 +278,21 @@ namespace {
 // arm plus how far the distal joints can already have carried the point).
 double path_bound(const RobotModel& model, const RobotData& d, int link, const Vec3d& p) {
   double carried = 0;
+  // Configuration-independent bound on the point's distance from joint k's origin: its
+  // distance from its own link origin plus the joint offsets (and prismatic ranges) between.
+  double rigid = (p - d.T_world_link[size_t(link)].translation()).norm();
   for (int k = link; k > 0; k = model.links()[size_t(k)].parent) {
-    const int j = model.links()[size_t(k)].joint;
-    const double travel = d.joint_travel[size_t(j)];
-    if (model.joints()[size_t(j)].type == JointType::prismatic) carried += travel;
-    else carried += travel * ((p - d.T_world_link[size_t(k)].translation()).norm() + carried);
+    const Link& l = model.links()[size_t(k)];
+    const Joint& jt = model.joints()[size_t(l.joint)];
+    const double travel = d.joint_travel[size_t(l.joint)];
+    if (jt.type == JointType::prismatic) {
+      carried += travel;
+    } else {
+      const double arm = std::min((p - d.T_world_link[size_t(k)].translation()).norm() + carried, rigid);
+      carried += travel * arm;
+    }
+    rigid += l.T_parent_joint.translation().norm() +
+             (jt.type == JointType::prismatic ? std::max(std::abs(jt.lower), std::abs(jt.upper)) : 0.0);
   }
   return carried;
 }
