@@ -48,7 +48,7 @@ struct Cause {
 };
 
 struct Decision {
-  std::string_view robot_id;
+  std::string robot_id;                    // copied once at construction
   RobotCommand command = RobotCommand::halt;
   double speed_factor = 0.0;               // 1 run, safety.slow_speed_factor slow, 0 halt
   RobotCommand requested = RobotCommand::halt;  // this cycle's level before hysteresis
@@ -62,7 +62,7 @@ struct Decision {
 
 class DecisionMaker {
  public:
-  DecisionMaker(const WorkcellConfig& config);
+  explicit DecisionMaker(const WorkcellConfig& config);
   DecisionMaker(std::vector<std::string> robot_ids, const SafetyConfig& safety);
 
   // One cycle: checks[i] belongs to robot i (size must equal the robot count: a missing
