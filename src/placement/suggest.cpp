@@ -63,7 +63,13 @@ std::vector<Vec3d> along(const Vec3d& a, const Vec3d& b, double spacing_m) {
 std::vector<Candidate> candidate_mounts(const WorkcellConfig& workcell, std::span<const SensorConfig> models,
                                         const Vec3d& centre_m, const SuggestOptions& options) {
   const Vec3d lo = workcell.bounds_min_m, hi = workcell.bounds_max_m;
-  const double z = hi.z() - options.below_top_m;
+  double z = hi.z() - options.below_top_m;
+  if (options.mount_height_m > 0.0) {
+    z = options.mount_height_m;
+  } else if (!workcell.sensors.empty()) {
+    z = -1e300;
+    for (const SensorConfig& s : workcell.sensors) z = std::max(z, s.T_world_sensor.translation().z());
+  }
   const double x0 = lo.x() + options.inset_m, x1 = hi.x() - options.inset_m;
   const double y0 = lo.y() + options.inset_m, y1 = hi.y() - options.inset_m;
   const Vec3d corner[4] = {{x0, y0, z}, {x1, y0, z}, {x1, y1, z}, {x0, y1, z}};
@@ -182,6 +188,18 @@ LayoutScore score_of(const SearchTables& t, std::span<const int> layout, int& ev
   return s;
 }
 
+// One sensor per mount: two candidates closer than this share a mount (a second sensor on
+// the same bracket adds no viewpoint and fails with it).
+constexpr double kSameMount_m = 0.1;
+
+bool mount_taken(std::span<const Candidate> cands, std::span<const int> layout, int c, int except_slot = -1) {
+  for (size_t i = 0; i < layout.size(); ++i)
+    if (int(i) != except_slot &&
+        (cands[size_t(layout[i])].eye_m - cands[size_t(c)].eye_m).norm() < kSameMount_m)
+      return true;
+  return false;
+}
+
 // Swap one slot at a time for the best candidate of its model while the score rises.
 LayoutScore improve(const SearchTables& t, std::span<const Candidate> cands, std::vector<int>& layout,
                     int max_passes, int& evaluations) {
@@ -193,7 +211,7 @@ LayoutScore improve(const SearchTables& t, std::span<const Candidate> cands, std
       int best_c = keep;
       for (int c = 0; c < int(cands.size()); ++c) {
         if (cands[size_t(c)].model != cands[size_t(keep)].model) continue;
-        if (std::find(layout.begin(), layout.end(), c) != layout.end()) continue;
+        if (mount_taken(cands, layout, c, int(i))) continue;
         layout[i] = c;
         const LayoutScore s = score_of(t, layout, evaluations);
         if (best < s) {
@@ -230,7 +248,7 @@ SuggestResult suggest_layout(const SceneAtSample& scene_at, const StaticAnalysis
     LayoutScore best;
     for (int c = 0; c < int(candidates.size()); ++c) {
       if (std::find(remaining.begin(), remaining.end(), candidates[size_t(c)].model) == remaining.end()) continue;
-      if (std::find(greedy.begin(), greedy.end(), c) != greedy.end()) continue;
+      if (mount_taken(candidates, greedy, c)) continue;
       greedy.push_back(c);
       const LayoutScore s = score_of(t, greedy, r.evaluations);
       greedy.pop_back();

@@ -4,6 +4,7 @@
 // mounts on the frame's top corners and edges, aimed at the robots' workspace. Greedy
 // selection, then local improvement (swap one sensor for another candidate while it
 // helps), started from the greedy layout and from the current layout; the better wins.
+// One sensor per mount.
 #include <span>
 #include <string>
 #include <vector>
@@ -16,7 +17,10 @@ struct SuggestOptions {
   int sensors = 4;              // N
   double spacing_m = 0.5;       // between mounts along a top edge (corners always included)
   double inset_m = 0.05;        // mounts this far inside the frame's vertical faces
-  double below_top_m = 0.02;    // and this far below its top
+  double below_top_m = 0.02;    // and this far below the monitored box's top, unless:
+  // Mount height; 0 = the height of the workcell's highest sensor (the frame's top bars,
+  // which may lie above the monitored box), or the box top minus below_top_m without sensors.
+  double mount_height_m = 0.0;
   int max_passes = 4;           // local improvement passes
   // Search rendering: rays at most one voxel apart (the final layout is re-evaluated with
   // the report's default, half a voxel).
@@ -35,7 +39,7 @@ struct Candidate {
 // and for each sensor its model index.
 std::vector<SensorConfig> sensor_models(std::span<const SensorConfig> sensors, std::vector<int>& model_of_sensor);
 
-// Mounts on the top rectangle of the monitored box (corners + every spacing_m), each aimed
+// Mounts on the frame's top rectangle (corners + every spacing_m), each aimed
 // at four targets around the warning zones' centre (workspace_centre_m).
 std::vector<Candidate> candidate_mounts(const WorkcellConfig& workcell, std::span<const SensorConfig> models,
                                         const Vec3d& workspace_centre_m, const SuggestOptions& options);

@@ -47,7 +47,10 @@ std::vector<Candidate> current_layout(const WorkcellConfig& workcell) {
     c.sensor = workcell.sensors[i];
     c.model = model_of[i];
     c.eye_m = c.sensor.T_world_sensor.translation();
-    c.target_m = c.eye_m + c.sensor.T_world_sensor.linear().col(2);
+    // A target on the optical axis: where it meets the floor, or 2 m ahead.
+    const Vec3d axis = c.sensor.T_world_sensor.linear().col(2);
+    const double t = axis.z() < -1e-6 ? (c.eye_m.z() - workcell.bounds_min_m.z()) / -axis.z() : 2.0;
+    c.target_m = c.eye_m + t * axis;
     out.push_back(c);
   }
   return out;
