@@ -175,6 +175,7 @@ LayoutScore score_of(const SearchTables& t, std::span<const int> layout, int& ev
         ge1 |= b;
       }
       s.warning_ge2 += std::popcount(ge2);
+      s.warning_ge1 += std::popcount(ge1);
     }
   }
   if (!layout.empty()) {

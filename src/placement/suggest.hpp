@@ -1,6 +1,6 @@
 #pragma once
 // --suggest N: a search for the N-sensor layout that maximises the robots' warning zones
-// seen by >= 2 sensors (ties broken by the free volume seen by >= 1), over candidate
+// seen by >= 2 sensors without losing single coverage (LayoutScore), over candidate
 // mounts on the frame's top corners and edges, aimed at the robots' workspace. Greedy
 // selection, then local improvement (swap one sensor for another candidate while it
 // helps), started from the greedy layout and from the current layout; the better wins.
@@ -46,13 +46,18 @@ std::vector<Candidate> candidate_mounts(const WorkcellConfig& workcell, std::spa
 // Centroid of the union of the samples' warning zones (the grid centre when there is none).
 Vec3d workspace_centre(std::span<const RobotSample> samples, const GridGeometry& grid);
 
+// The objective: warning-zone voxels seen by >= 2 plus those seen by >= 1 (each voxel
+// counts min(count, 2)), so that redundancy is never bought by leaving warning-zone space
+// unseen; ties broken by the free volume seen by >= 1.
 struct LayoutScore {
   int64_t warning_ge2 = 0;  // sum over samples of warning-zone voxels seen by >= 2
+  int64_t warning_ge1 = 0;  // ... seen by >= 1
   int64_t free_ge1 = 0;     // free voxels seen by >= 1 at every sample
   int64_t warning_total = 0;
   int64_t free_total = 0;
   bool operator<(const LayoutScore& o) const {
-    return warning_ge2 != o.warning_ge2 ? warning_ge2 < o.warning_ge2 : free_ge1 < o.free_ge1;
+    const int64_t a = warning_ge1 + warning_ge2, b = o.warning_ge1 + o.warning_ge2;
+    return a != b ? a < b : free_ge1 < o.free_ge1;
   }
   double warning_ge2_share() const { return warning_total ? double(warning_ge2) / double(warning_total) : 0.0; }
   double free_ge1_share() const { return free_total ? double(free_ge1) / double(free_total) : 0.0; }
