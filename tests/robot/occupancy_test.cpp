@@ -1,3 +1,6 @@
+// The counting operator new/delete below pair malloc with free; GCC cannot see that
+// through its builtin new/delete and warns at every delete in this file.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 #include <gtest/gtest.h>
 
 #include <atomic>
