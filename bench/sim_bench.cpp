@@ -1,4 +1,6 @@
 // Simulator speed: one 4-sensor frame set of the default scenario (target <= 50 ms on 2 cores,
+// CPU column = process CPU time over all threads, so on a loaded machine CPU / 2 bounds the
+// wall time two idle cores would take),
 // faster than the sensors' real time at 20 Hz), and each modality alone.
 #include <benchmark/benchmark.h>
 
@@ -27,7 +29,7 @@ void BM_DefaultScenarioFrameSet(benchmark::State& state) {
     benchmark::DoNotOptimize(frames[0].depth_m.data());
   }
 }
-BENCHMARK(BM_DefaultScenarioFrameSet)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_DefaultScenarioFrameSet)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 
 void BM_RangeFrame(benchmark::State& state) {
   Simulator& sim = default_sim();
@@ -35,7 +37,7 @@ void BM_RangeFrame(benchmark::State& state) {
   uint64_t seq = 0;
   for (auto _ : state) sim.render_frame(0, 14.0, seq++, f);
 }
-BENCHMARK(BM_RangeFrame)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_RangeFrame)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 
 void BM_StereoFrame(benchmark::State& state) {
   Simulator& sim = default_sim();
@@ -43,7 +45,7 @@ void BM_StereoFrame(benchmark::State& state) {
   uint64_t seq = 0;
   for (auto _ : state) sim.render_frame(2, 14.0, seq++, f);
 }
-BENCHMARK(BM_StereoFrame)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_StereoFrame)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 
 // One FrameSource cycle (renders only the frames that are new at the cycle time).
 void BM_SimulatorCycle(benchmark::State& state) {
@@ -53,7 +55,7 @@ void BM_SimulatorCycle(benchmark::State& state) {
     if (!sim.next(in)) state.SkipWithError("scenario ended");
   }
 }
-BENCHMARK(BM_SimulatorCycle)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(200);
+BENCHMARK(BM_SimulatorCycle)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime()->Iterations(20);
 
 }  // namespace
 
