@@ -145,7 +145,7 @@ int run_robot(const RobotArgs& a) {
              s.fastest_point_speed_m_s, s.fastest_link >= 0 ? m.links()[size_t(s.fastest_link)].name : "-",
              s.reaction_distance_m, s.stopping_distance_m, s.total_m());
   if (!a.png.empty()) {
-    io::write_png(a.png, render(posed, danger, warning, std::max(1, int(std::lround(0.01 / grid.voxel_size_m() * 4)))));
+    io::write_png(a.png, render(posed, danger, warning, std::max(2, int(std::lround(0.2 / grid.voxel_size_m())))));
     fmt::print("wrote {}\n", a.png);
   }
   return exit_ok;

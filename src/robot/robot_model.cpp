@@ -141,22 +141,32 @@ class RobotModelBuilder {
 
   // urdfdom keeps only the last parent of a link; a link that is the child of two joints
   // (a kinematic loop) must be rejected before walking the tree.
+  // urdfdom links children to parents with owning pointers: a loop in the file is a
+  // reference cycle. Cut every link before rejecting such a file so that nothing leaks.
+  [[noreturn]] void reject_cycle(const std::string& message) {
+    for (auto& [name, link] : urdf_->links_) {
+      link->child_links.clear();
+      link->child_joints.clear();
+      link->parent_joint.reset();
+    }
+    throw ConfigError(message);
+  }
+
   void check_tree() {
     std::map<std::string, std::string> parent_joint;
     for (const auto& [name, joint] : urdf_->joints_) {
       auto [it, inserted] = parent_joint.emplace(joint->child_link_name, name);
       if (!inserted)
-        throw ConfigError(file() + ": link '" + joint->child_link_name + "' is the child of joints '" +
-                          it->second + "' and '" + name +
-                          "' (expected a kinematic tree without cycles)");
+        reject_cycle(file() + ": link '" + joint->child_link_name + "' is the child of joints '" + it->second +
+                     "' and '" + name + "' (a kinematic cycle or a duplicate; expected a tree)");
     }
     for (const auto& [child, jname] : parent_joint) {
       std::string cur = child;
       for (size_t steps = 0; parent_joint.count(cur); ++steps) {
         cur = urdf_->joints_.at(parent_joint.at(cur))->parent_link_name;
         if (steps > parent_joint.size())
-          throw ConfigError(file() + ": joint '" + jname + "' closes a kinematic cycle through link '" + child +
-                            "' (expected a tree)");
+          reject_cycle(file() + ": joint '" + jname + "' closes a kinematic cycle through link '" + child +
+                       "' (expected a tree)");
       }
     }
   }

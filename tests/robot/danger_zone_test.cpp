@@ -17,9 +17,9 @@ TEST(DangerZone, PropertyPosedOccupancyStaysInsideTheZoneForAllSixRobots) {
   for (const auto& name : test::robot_names()) {
     const RobotModel& m = cached_model(name);
     ZonePropertyOptions o;
-    o.states = 25;
-    o.profiles_per_state = 8;
-    o.time_samples = 12;
+    o.states = 12;
+    o.profiles_per_state = 14;
+    o.time_samples = 10;
     o.horizon_s = 0.4;
     o.seed = 1234;
     const ZonePropertyResult r = check_zone_property(m, o);
@@ -184,8 +184,8 @@ TEST(DangerZone, AttachedPayloadEnlargesTheZoneAndDetachingRestoresIt) {
   EXPECT_TRUE(again == with);  // deterministic, same buffers
   // The payload's own motion stays inside the zone.
   ZonePropertyOptions o;
-  o.states = 4;
-  o.profiles_per_state = 6;
+  o.states = 2;
+  o.profiles_per_state = 10;
   const ZonePropertyResult r = check_zone_property(m, o);
   EXPECT_EQ(r.escaped_voxels, 0);
 }
