@@ -17,7 +17,7 @@ timing:
   robot_stop_time_s: 0.25      # paper: about 400 ms in total
   sync_window_s: 0.035
   cycle_deadline_s: 0.10
-  warning_extra_s: 0.40
+  warning_extra_s: 0.25
 
 people:
   max_speed_m_s: 1.6           # ISO 13855 approach speed
@@ -94,6 +94,6 @@ robots:
     urdf: ${shared}/data/robots/ur10e/robot.urdf
     T_world_base: {translation_m: [0.0, 0.0, 0.6], rpy_rad: [0.0, 0.0, 0.0]}
     # UR does not publish acceleration limits; these are conservative assumptions.
-    max_accel_rad_s2: [4.0, 4.0, 6.0, 8.0, 8.0, 8.0]
+    max_accel_rad_s2: [2.5, 2.5, 3.0, 4.0, 4.0, 4.0]
     geometry: collision
     tools: []

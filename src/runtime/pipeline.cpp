@@ -6,6 +6,7 @@
 
 #include "robot/danger_zone.hpp"
 #include "robot/occupancy.hpp"
+#include "background/robot_occupancy.hpp"
 
 namespace cellguard::runtime {
 
@@ -66,7 +67,8 @@ SafetyCycle::SafetyCycle(const Pipeline& pipeline, std::optional<background::Bac
     : p_(pipeline),
       cfg_(pipeline.config()),
       background_(std::move(background)),
-      learning_robots_(pipeline.grid()),
+      learning_moving_(pipeline.grid()),
+      learning_fixed_(pipeline.grid()),
       frame_checker_(pipeline.config()),
       fusion_buffers_(pipeline.fusion()),
       fused_(pipeline.fusion()),
@@ -195,9 +197,14 @@ void SafetyCycle::stage_background(const CycleInput& in, CycleReport& out) {
     // unknown and could turn open space into "inaccessible background".
     if (!faults_.empty()) return;
     learner_->add_frame(occupied_, free_);
-    learning_robots_ |= all_robots_;
+    // The robots' bases are static (their closed pedestals become background); the links a
+    // joint moves are excluded, dilated, wherever they were during learning.
+    for (size_t r = 0; r < robot_.size(); ++r)
+      if (robot_[r].valid)
+        background::add_fixed_and_moving_occupancy(p_.robots()[r], in.robots[r].q, robot_[r].data, learning_fixed_,
+                                                   learning_moving_);
     if (learner_->frames() >= cfg_.background.learn_frames) {
-      background_ = learner_->finish(learning_robots_);
+      background_ = learner_->finish(learning_moving_, learning_fixed_);
       learner_.reset();
     }
     return;

@@ -99,7 +99,7 @@ class SafetyCycle {
   const WorkcellConfig& cfg_;
   std::optional<background::BackgroundModel> background_;
   std::unique_ptr<background::BackgroundLearner> learner_;
-  BitGrid learning_robots_;
+  BitGrid learning_moving_, learning_fixed_;
   FrameChecker frame_checker_;
   std::vector<char> usable_;
   std::vector<const DepthFrame*> frames_;

@@ -126,7 +126,11 @@ RunResult run_safety(const Pipeline& pipeline, FrameSource& source, sim::Simulat
     csv.add(report);
     summary.add(report, truth_ptr);
     result.commands.emplace_back();
-    for (const auto& rr : report.robots) result.commands.back().push_back(rr.command);
+    result.fault_caused.emplace_back();
+    for (const auto& rr : report.robots) {
+      result.commands.back().push_back(rr.command);
+      result.fault_caused.back().push_back(rr.fault);
+    }
 
     TimelineSample ts;
     ts.time_s = report.time_s;

@@ -50,6 +50,7 @@ struct RunResult {
   std::vector<SummaryBuilder::RobotTotals> totals;
   bool has_truth = false;
   std::vector<std::vector<Command>> commands;  // per cycle, per robot
+  std::vector<std::vector<char>> fault_caused;  // per cycle, per robot: the command's cause is a fault
   int fault_events = 0;
 };
 

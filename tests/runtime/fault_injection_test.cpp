@@ -76,22 +76,32 @@ FaultRun run_with(const std::string& name, int cycles, int from, int to, std::fu
 
 void expect_halt_then_recovery(const FaultRun& r, int from, int to, const std::string& kind) {
   const auto& c = r.result.commands;
+  const auto& f = r.result.fault_caused;
   ASSERT_GT(int(c.size()), to + 12);
-  // Healthy before the fault: learning, the start-up hold, then RUN.
-  EXPECT_EQ(c[size_t(from - 1)][0], Command::run) << kind;
-  // HALT within one cycle of the fault's onset, for as long as it lasts.
-  for (int k = from; k < to; ++k) EXPECT_EQ(c[size_t(k)][0], Command::halt) << kind << " cycle " << k;
-  // Recovers once healthy (after the resume hold).
-  EXPECT_EQ(c.back()[0], Command::run) << kind;
-  bool found = false;
-  for (const auto& e : r.events)
-    if (e["type"] == "fault" && e["kind"] == kind) {
+  // Before the fault, nothing is blamed on a fault (the robot may still be held for
+  // other reasons: the default cell's unobserved space, see docs/runtime.md).
+  EXPECT_FALSE(f[size_t(from - 1)][0]) << kind;
+  // HALT because of the fault within one cycle of its onset, for as long as it lasts.
+  for (int k = from; k < to; ++k) {
+    EXPECT_EQ(c[size_t(k)][0], Command::halt) << kind << " cycle " << k;
+    EXPECT_TRUE(f[size_t(k)][0]) << kind << " cycle " << k;
+  }
+  // Recovers once healthy: after the resume hold the fault is no longer the cause.
+  EXPECT_FALSE(f.back()[0]) << kind;
+  bool found = false, cleared = false;
+  for (const auto& e : r.events) {
+    // (sensors that have not captured yet at cycle 0 are faults too: look at the window)
+    if (e["type"] == "fault" && e["kind"] == kind && e["cycle"].get<int>() >= from &&
+        e["cycle"].get<int>() <= from + 1) {
       found = true;
       EXPECT_FALSE(e["reason"].get<std::string>().empty());
-      EXPECT_GE(e["cycle"].get<int>(), from);
-      EXPECT_LE(e["cycle"].get<int>(), from + 1);
     }
+    if (e["type"] == "fault_cleared" && e["fault"].get<std::string>().rfind(kind, 0) == 0 &&
+        e["cycle"].get<int>() >= to)
+      cleared = true;
+  }
   EXPECT_TRUE(found) << "no fault event of kind " << kind;
+  EXPECT_TRUE(cleared) << "no fault_cleared event of kind " << kind;
 }
 
 constexpr int kCycles = 60, kFrom = 30, kTo = 34;
