@@ -11,7 +11,7 @@ struct Artifacts {
   bool ir_dropouts = true;      // range: no return from weak (IR-absorbing) or saturating surfaces
   bool phase_wrap = true;       // range: returns beyond the ambiguity range fold back
   bool interference = false;    // range: stray light of another range camera exposing at the same time
-  double interference_gain = 0.5;   // stray-light strength relative to the camera's own light
+  double interference_gain = 1.0;   // the other camera's illumination power relative to ours
   bool stereo_texture = true;   // stereo: no depth where the local contrast is below min_texture
   bool stereo_occlusion = true; // stereo: no depth where the second camera cannot see the point
   bool wrong_matches = false;   // stereo: mismatches by one period on repeated patterns

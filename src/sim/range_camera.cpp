@@ -109,7 +109,7 @@ void RangeCamera::render(const Scene& scene, const Pose3d& T, uint64_t stream,
             // modulation phase is unrelated to ours.
             const double a = art.interference_gain * s.overlap * first_refl * cos2 *
                              std::pow(reference_range_m() / std::max(d2, 0.05), 2) *
-                             std::pow(reference_range_m() / std::max(first_r, 0.05), 2) / 4.0;
+                             std::pow(reference_range_m() / std::max(first_r, 0.05), 2);
             const double phi = kTwoPi * 0.5 * (d2 + first_r) / r_amb + s.phase_rad;
             I += 2 * m * a * std::cos(phi);
             Q += 2 * m * a * std::sin(phi);

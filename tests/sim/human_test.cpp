@@ -51,9 +51,9 @@ TEST(Human, ActionsKeepFeetOnTheFloorAndMoveTheBody) {
     }
     const bool jumps = st.action == Action::jumping_jacks || st.action == Action::run || st.action == Action::walk;
     EXPECT_LT(max_lift, jumps ? 0.1 : 1e-6) << to_string(st.action);
-    if (st.action == Action::crouch || st.action == Action::bend) EXPECT_LT(min_top, 1.3) << to_string(st.action);
-    if (st.action == Action::jumping_jacks) EXPECT_GT(max_top, 1.9) << "arms above the head";
-    if (st.action == Action::lie_down) EXPECT_LT(max_top, 0.45);
+    if (st.action == Action::crouch || st.action == Action::bend) { EXPECT_LT(min_top, 1.3) << to_string(st.action); }
+    if (st.action == Action::jumping_jacks) { EXPECT_GT(max_top, 1.9) << "arms above the head"; }
+    if (st.action == Action::lie_down) { EXPECT_LT(max_top, 0.45); }
   }
 }
 
@@ -99,7 +99,7 @@ TEST(Human, VoxelizationMatchesReferenceAndIsConservative) {
         if (!primitive_contains(p, x)) continue;
         ++inside;
         const Vec3i v = g.voxel_of(x);
-        if (g.contains(v)) EXPECT_TRUE(fast.test(v));
+        if (g.contains(v)) { EXPECT_TRUE(fast.test(v)); }
       }
     }
   }

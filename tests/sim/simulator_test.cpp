@@ -100,7 +100,7 @@ TEST(Simulator, GroundTruthLabelsAgreeWithDepth) {
       for (int64_t i = 0; i < f.depth_m.size(); ++i) {
         const Label l = truth.label[i];
         EXPECT_EQ(l == kNoLabel, truth.depth_m[i] == 0.0f);
-        if (f.depth_m[i] > 0) EXPECT_NEAR(f.depth_m[i], truth.depth_m[i], 1e-4);
+        if (f.depth_m[i] > 0) { EXPECT_NEAR(f.depth_m[i], truth.depth_m[i], 1e-4); }
         if (l == kNoLabel) continue;
         const Vec3d p = cfg.T_world_sensor * (rays.centre(int(i)).cast<double>() * (truth.depth_m[i] / rays.centre(int(i)).z()));
         if (is_person(l)) {
