@@ -133,8 +133,10 @@ TEST(Coverage, RemovingASensorNeverIncreasesCoverage) {
     const StaticAnalysis statics = analyse_static(scene, g, kSides);
     std::vector<OccluderScene> scenes;
     for (const RobotSample& r : samples) scenes.emplace_back(scene, r.robots);
+    EvaluateOptions every_other_pixel;  // keeps the sanitizer run short; monotonicity holds at any stride
+    every_other_pixel.pixel_stride = 2;
     const LayoutObservations obs = evaluate_layout(
-        [&](int k) -> const RayScene& { return scenes[size_t(k)]; }, statics, sensors, samples);
+        [&](int k) -> const RayScene& { return scenes[size_t(k)]; }, statics, sensors, samples, every_other_pixel);
     const CoverageStats all = coverage_stats(obs);
     for (const SensorContribution& c : single_fault_view(obs, all)) {
       for (int k = 1; k <= kMaxRedundancy; ++k) {

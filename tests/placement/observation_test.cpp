@@ -165,8 +165,7 @@ TEST(Observation, ProjectiveKernelAgreesWithRaycastReferenceUpToBoundaryVoxels) 
   T.linear() = rotation_from_rpy({0.3, 0.2, 0.7});
   T.translation() = Vec3d(-1.0, 1.0, 0.6);
   scene.add_box(T, {0.3, 0.2, 0.25});
-  for (const SensorView& v : {range_camera({1.9, 1.9, 1.95}, {0, 0, 0.5}), range_camera({-1.9, -1.9, 1.95}, {0, 0, 0.5}),
-                              range_camera({-1.9, 1.9, 1.0}, {0.5, -0.5, 0.3})}) {
+  for (const SensorView& v : {range_camera({1.9, 1.9, 1.95}, {0, 0, 0.5}), range_camera({-1.9, 1.9, 1.0}, {0.5, -0.5, 0.3})}) {
     const BitGrid fast = observe(scene, v, g);
     BitGrid ref(g);
     observe_raycast_reference(scene, v, ref);

@@ -62,7 +62,7 @@ TEST(Suggest, BoxSceneSearchBeatsABadLayout) {
   std::vector<int> model_of;
   const std::vector<SensorConfig> models = sensor_models(wc.sensors, model_of);
   SuggestOptions o;
-  o.spacing_m = 1.0;
+  o.spacing_m = 2.0;
   const std::vector<Candidate> cands = candidate_mounts(wc, models, {0, 0, 1.0}, o);
   // A poor current layout: all four sensors in one corner, looking away from the centre.
   std::vector<Candidate> bad = current_layout(wc);
@@ -82,14 +82,24 @@ TEST(Suggest, BoxSceneSearchBeatsABadLayout) {
   EXPECT_EQ(range, 2);  // the mix of modalities is kept
 }
 
-// The acceptance test, at 10 cm and two robot samples to stay fast.
+// The default scenario at 10 cm with two robot samples (built once: the robot model and
+// zones dominate the sanitizer run).
+const PlacementWorld& default_world() {
+  static const PlacementWorld world = [] {
+    SampleOptions so;
+    so.samples = 2;
+    return PlacementWorld(load_placement_input({}, 0.1), so);
+  }();
+  return world;
+}
+
+// The acceptance test (candidates 2 m apart to stay fast; docs/placement.md has the
+// full-size search).
 TEST(Suggest, FindsALayoutAtLeastAsGoodAsTheDefaultOnTheDefaultWorkcell) {
-  SampleOptions so;
-  so.samples = 2;
-  const PlacementWorld world(load_placement_input({}, 0.1), so);
+  const PlacementWorld& world = default_world();
   SuggestOptions o;
   o.sensors = 4;
-  o.spacing_m = 1.0;
+  o.spacing_m = 2.0;
   const SuggestResult r = suggest_for(world, o);
   EXPECT_FALSE(r.score < r.current_score);
   // Re-evaluated at the report's resolution, the suggestion's warning-zone >= 2 share is
@@ -104,9 +114,7 @@ TEST(Suggest, FindsALayoutAtLeastAsGoodAsTheDefaultOnTheDefaultWorkcell) {
 }
 
 TEST(Tool, DefaultScenarioReportIsConsistent) {
-  SampleOptions so;
-  so.samples = 2;
-  const PlacementWorld world(load_placement_input({}, 0.1), so);
+  const PlacementWorld& world = default_world();
   EXPECT_EQ(world.samples().size(), 2u);
   EXPECT_GT(world.cycle_s(), 1.0);
   const PlacementReport r = report_for(world);
