@@ -90,7 +90,7 @@ Image<Rgb8> render(const BitGrid& posed, const BitGrid& danger, const BitGrid& w
   paint((2 * nx + 2 * gap) * scale, ny, nz, [&](int, int y, int z) { return std::pair{y, nz - 1 - z}; });
   io::draw_text(img, 2, 16, "top (x right, y up)", Rgb8{0, 0, 0});
   io::draw_text(img, (nx + gap) * scale + 2, 16, "front (x right, z up)", Rgb8{0, 0, 0});
-  io::draw_text(img, (2 * nx + 2 * gap) * scale + 2, 16, "side (y right, z up)  robot / danger / warning", Rgb8{0, 0, 0});
+  io::draw_text(img, (2 * nx + 2 * gap) * scale + 2, 16, "side (y, z up) robot/danger/warning", Rgb8{0, 0, 0});
   return img;
 }
 

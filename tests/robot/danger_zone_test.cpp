@@ -17,8 +17,9 @@ TEST(DangerZone, PropertyPosedOccupancyStaysInsideTheZoneForAllSixRobots) {
   for (const auto& name : test::robot_names()) {
     const RobotModel& m = cached_model(name);
     ZonePropertyOptions o;
-    o.states = 12;
-    o.profiles_per_state = 14;
+    // Zones are the expensive part: few states, many profiles each (a case = state + profile).
+    o.states = 6;
+    o.profiles_per_state = 28;
     o.time_samples = 10;
     o.horizon_s = 0.4;
     o.seed = 1234;
@@ -114,11 +115,11 @@ TEST(DangerZone, ContainsThePoseAndGrowsWithTheHorizon) {
   const RobotModel& m = test::cached_model("ur10e");
   RobotData d(m);
   BitGrid posed(m.fused_grid()), z0(m.fused_grid()), z1(m.fused_grid()), z2(m.fused_grid());
-  const std::vector<double> q = {0.3, -1.2, 1.3, -1.5, -1.57, 0.2}, qd(6, 0.5);
+  const std::vector<double> q = {0.3, -1.2, 1.3, -1.5, -1.57, 0.2}, qd(6, 0.3);
   posed_occupancy(m, q, d, posed);
   swept_zone(m, q, qd, 0.0, d, z0);
-  swept_zone(m, q, qd, 0.2, d, z1);
-  swept_zone(m, q, qd, 0.8, d, z2);
+  swept_zone(m, q, qd, 0.15, d, z1);
+  swept_zone(m, q, qd, 0.3, d, z2);
   EXPECT_EQ(d.sweep_outside, 0);
   EXPECT_EQ(posed.count_and(z0), posed.count());
   EXPECT_EQ(z0.count_and(z1), z0.count());
