@@ -72,8 +72,24 @@ void register_eval(CLI::App& app, CommandResult& result) {
   auto* detection = add_eval(eval, "detection", "Randomized approach trials against a working robot", da);
   detection->add_option("--trials", dop->trials_per_group, "trials per group (0: mode default)");
   detection->add_option("--voxel-size", dop->voxel_size_m, "voxel size in metres (0: the workcell's)");
-  detection->callback([&result, da, dop] {
-    result.action = [da, dop] {
+  auto objects = std::make_shared<std::vector<std::string>>();
+  detection->add_option("--objects", *objects, "test objects: body, arm, human (default: all)")
+      ->check(CLI::IsMember({"body", "arm", "human"}))
+      ->delimiter(',');
+  detection->add_option("--speed-classes", dop->speed_classes,
+                        "0: up to the design speed, 1: above it (default: both)")
+      ->check(CLI::Range(0, 1))
+      ->delimiter(',');
+  detection->add_option("--layouts", dop->occluder_layouts, "0: open, 1: occluded (default: both)")
+      ->check(CLI::Range(0, 1))
+      ->delimiter(',');
+  detection->add_flag("--verbose", dop->verbose, "print every state change with its cause");
+  detection->callback([&result, da, dop, objects] {
+    result.action = [da, dop, objects] {
+      for (const auto& name : *objects)
+        dop->objects.push_back(name == "body" ? eval::TestObject::body
+                               : name == "arm" ? eval::TestObject::arm
+                                               : eval::TestObject::human);
       dop->quick = da->quick;
       dop->seed = da->seed;
       dop->out_dir = da->out;
@@ -87,6 +103,12 @@ void register_eval(CLI::App& app, CommandResult& result) {
   auto zo = std::make_shared<eval::ZonesEvalOptions>();
   auto* zones = add_eval(eval, "zones", "Danger- and safety-zone containment properties, long run", za);
   zones->add_option("--danger-cases", zo->danger_cases, "cases per robot (0: mode default)");
+  zones->add_option("--profiles-per-state", zo->profiles_per_state, "acceleration profiles per random state")
+      ->capture_default_str();
+  zones->add_option("--point-cases", zo->safety_point_cases, "safety-zone point cases (0: mode default)");
+  zones->add_option("--human-cases", zo->safety_human_cases, "safety-zone human-model cases (0: mode default)");
+  zones->add_option("--time-samples", zo->time_samples, "posed-occupancy checks per case")->capture_default_str();
+  zones->add_option("--robots", zo->robots, "robots of data/robots (default: all)")->delimiter(',');
   zones->callback([&result, za, zo] {
     result.action = [za, zo] {
       zo->quick = za->quick;

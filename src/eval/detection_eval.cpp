@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "eval/trial_scene.hpp"
@@ -58,7 +59,8 @@ background::BackgroundModel learn_background(const runtime::Pipeline& pipeline, 
 }
 
 TrialResult run_trial(const runtime::Pipeline& pipeline, const background::BackgroundModel& bg,
-                      const sim::Scenario& layout, const TrialSpec& spec, io::RecordingWriter* recorder) {
+                      const sim::Scenario& layout, const TrialSpec& spec, io::RecordingWriter* recorder,
+                      bool verbose) {
   const WorkcellConfig& cfg = pipeline.config();
   sim::Simulator simulator(trial_scenario(layout, spec));
   runtime::SafetyCycle cycle(pipeline, bg);
@@ -71,6 +73,8 @@ TrialResult run_trial(const runtime::Pipeline& pipeline, const background::Backg
   r.spec = spec;
   r.closed_loop = has_closed_loop<sim::Simulator>;
   bool seen_run = false;
+  runtime::Command last_command = runtime::Command::halt;
+  std::string last_cause;
   while (simulator.next(in)) {
     for (auto& s : in.sensors)
       if (s.present) io::quantize_depth_mm(s.frame.depth_m, s.frame.depth_m);
@@ -85,8 +89,19 @@ TrialResult run_trial(const runtime::Pipeline& pipeline, const background::Backg
     if (!report.robots.empty() && !truth.empty()) {
       const runtime::RobotReport& rr = report.robots[0];
       const bool halted = rr.command == runtime::Command::halt;
+      if (verbose && (r.cycles == 0 || rr.command != last_command || rr.cause != last_cause))
+        std::fprintf(stderr, "  trial %d cycle %d t %.2f: %s (%s) sep %.2f true_sep %.2f violation %d inside %d\n",
+                     spec.index, r.cycles, in.time_s, std::string(runtime::to_string(rr.command)).c_str(),
+                     rr.cause.c_str(), rr.min_separation_m, truth[0].true_separation_m, int(truth[0].violation),
+                     int(truth[0].inside));
+      last_command = rr.command;
+      last_cause = rr.cause;
       seen_run |= rr.command == runtime::Command::run;
-      if (truth[0].violation && r.first_violation_cycle < 0) r.first_violation_cycle = r.cycles;
+      if (rr.command == runtime::Command::run) r.run_s += cfg.timing.sensor_period_s;
+      if (truth[0].violation && r.first_violation_cycle < 0) {
+        r.first_violation_cycle = r.cycles;
+        r.halted_before_violation = halted;
+      }
       if (halted && seen_run && r.first_halt_cycle < 0) {
         r.first_halt_cycle = r.cycles;
         r.true_separation_at_halt_m = truth[0].true_separation_m;
@@ -121,7 +136,7 @@ void record_trial(const runtime::Pipeline& pipeline, const background::Backgroun
   wo.workcell_base_dir = cfg.base_dir;
   if (voxel_override > 0) wo.voxel_size_m = voxel_override;
   io::RecordingWriter writer(dir, cfg.source_text, wo);
-  run_trial(pipeline, bg, layout, r.spec, &writer);
+  run_trial(pipeline, bg, layout, r.spec, &writer, false);
   writer.write_ground_truth_file("trial.txt", describe(r.spec) + "\n");
   writer.close();
   bg.save(dir / "ground_truth" / "background.bin");
@@ -155,6 +170,15 @@ DetectionEvalResult run_detection_eval(const DetectionEvalOptions& o) {
   DetectionEvalResult result;
   sim::Scenario base = sim::default_scenario();
   if (o.voxel_size_m > 0) set_voxel_size(base.workcell, o.voxel_size_m);
+  if (o.cycle_deadline_s > 0) base.workcell.timing.cycle_deadline_s = o.cycle_deadline_s;
+  if (o.sensor_scale != 1.0)
+    for (SensorConfig& s : base.workcell.sensors) {
+      s.width_px = int(std::lround(s.width_px * o.sensor_scale));
+      s.height_px = int(std::lround(s.height_px * o.sensor_scale));
+      Intrinsics& k = s.intrinsics;
+      k.fx *= o.sensor_scale, k.fy *= o.sensor_scale;
+      k.cx = (k.cx + 0.5) * o.sensor_scale - 0.5, k.cy = (k.cy + 0.5) * o.sensor_scale - 0.5;
+    }
   const runtime::Pipeline pipeline(base.workcell);
   const WorkcellConfig& cfg = pipeline.config();
   result.design_speed_m_s = cfg.people.max_speed_m_s;
@@ -167,7 +191,7 @@ DetectionEvalResult run_detection_eval(const DetectionEvalOptions& o) {
       o.objects.empty() ? std::vector<TestObject>{TestObject::body, TestObject::arm, TestObject::human} : o.objects;
   const std::vector<int> speeds = o.speed_classes.empty() ? std::vector<int>{0, 1} : o.speed_classes;
   const std::vector<int> layouts = o.occluder_layouts.empty() ? std::vector<int>{0, 1} : o.occluder_layouts;
-  const int per_group = o.trials_per_group > 0 ? o.trials_per_group : o.quick ? 1 : 6;
+  const int per_group = o.trials_per_group > 0 ? o.trials_per_group : o.quick ? 1 : 2;
   int index = 0;
   for (int layout_id : layouts) {
     const sim::Scenario layout = layout_scenario(base, layout_id == 1);
@@ -178,8 +202,9 @@ DetectionEvalResult run_detection_eval(const DetectionEvalOptions& o) {
           const uint64_t seed = mix(o.seed, uint64_t(index) + 1);
           const TrialSpec spec = sample_trial(layout, object, speed_class, layout_id == 1, cfg.people.max_speed_m_s,
                                               index, seed);
-          TrialResult r = run_trial(pipeline, bg, layout, spec, nullptr);
-          if (r.totals.missed_violations > 0 && o.record_misses && !o.out_dir.empty())
+          if (o.verbose) std::fprintf(stderr, "%s\n", describe(spec).c_str());
+          TrialResult r = run_trial(pipeline, bg, layout, spec, nullptr, o.verbose);
+          if (r.totals.missed_violations > 0 && o.record_misses && !o.out_dir.empty() && o.sensor_scale == 1.0)
             record_trial(pipeline, bg, layout, r, o.out_dir / "recordings", o.voxel_size_m);
           result.trials.push_back(std::move(r));
           ++index;

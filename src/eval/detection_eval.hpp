@@ -36,6 +36,15 @@ struct DetectionEvalOptions {
   std::vector<int> occluder_layouts; // 0: open, 1: occluded; empty: both
   std::filesystem::path out_dir;     // recordings of missed trials go to out_dir/recordings
   bool record_misses = true;
+  bool verbose = false;              // print every state change with its cause
+  // The cycle deadline check measures wall-clock time; on a shared machine rendering and
+  // other processes make cycles overrun, which is the machine, not the system under test.
+  // The campaign runs on simulated time and sets timing.cycle_deadline_s to this (latency is
+  // measured by `cellguard bench`). <= 0: keep the workcell's deadline.
+  double cycle_deadline_s = 10.0;
+  // Test-speed knob: scales every sensor's resolution and intrinsics (1: as configured).
+  // Recordings are only written at 1 (the recording stores the workcell's own YAML).
+  double sensor_scale = 1.0;
 };
 
 struct TrialSpec {
@@ -64,6 +73,8 @@ struct TrialResult {
   double true_separation_at_halt_m = -1;      // true person to true danger zone at the first HALT
   double measured_separation_at_halt_m = -1;  // what the system measured then
   bool closed_loop = false;
+  double run_s = 0;                  // time the robot spent in RUN (never RUN: always held)
+  bool halted_before_violation = false;  // already HALTed when the first true violation began
   std::filesystem::path recording;  // set when the trial missed and was recorded
 };
 

@@ -18,7 +18,7 @@ struct Group {
   std::string name;
   int trials = 0, violating = 0, missed_trials = 0, late_trials = 0, false_halt_trials = 0, collision_trials = 0;
   int64_t missed = 0, late = 0, collisions = 0, true_violations = 0;
-  int max_delay = -1;
+  int max_delay = -1, never_run = 0, halted_before = 0;
   double false_halt_s = 0, duration_s = 0;
   RunningStats delay, separation;
 };
@@ -36,6 +36,8 @@ void add(Group& g, const TrialResult& t) {
   const auto& x = t.totals;
   ++g.trials;
   g.violating += x.true_violations > 0;
+  g.never_run += t.run_s <= 0;
+  g.halted_before += t.halted_before_violation;
   g.missed += x.missed_violations;
   g.missed_trials += x.missed_violations > 0;
   g.late += x.late_halts;
@@ -52,8 +54,9 @@ void add(Group& g, const TrialResult& t) {
 }
 
 std::string group_row(const Group& g) {
-  return fmt::format("| {} | {} | {} | {} ({} trials) | {} | {} | {} | {:.2f} s ({} trials) | {} | {} |\n", g.name,
-                     g.trials, g.violating, g.missed, g.missed_trials, g.late, g.max_delay < 0 ? 0 : g.max_delay,
+  return fmt::format("| {} | {} | {} | {} | {} | {} ({} trials) | {} | {} | {} | {:.2f} s ({} trials) | {} | {} |\n",
+                     g.name, g.trials, g.never_run, g.violating, g.halted_before, g.missed, g.missed_trials, g.late,
+                     g.max_delay < 0 ? 0 : g.max_delay,
                      g.collisions, g.false_halt_s, g.false_halt_trials,
                      g.delay.count() ? fmt::format("{:.2f} (max {:.0f})", g.delay.mean(), g.delay.max()) : "—",
                      g.separation.count() ? fmt::format("{:.2f} m (min {:.2f})", g.separation.mean(), g.separation.min())
@@ -71,19 +74,19 @@ std::string write_detection_eval(const DetectionEvalResult& r, const DetectionEv
                 "height_m,robot_phase_s,duration_s,cycles,true_violations,missed_violations,late_halts,"
                 "max_halt_delay_cycles,collisions,halts,halted_without_true_violation_s,first_violation_cycle,"
                 "first_halt_cycle,detection_delay_cycles,true_separation_at_halt_m,measured_separation_at_halt_m,"
-                "recording");
+                "run_s,halted_before_violation,recording");
     for (const auto& t : r.trials) {
       const auto& s = t.spec;
       const auto& x = t.totals;
       csv.row(fmt::format("{},{},{},{},{},{},{:.3f},{:.1f},{:.3f},{:.3f},{:.3f},{:.3f},{:.2f},{:.2f},{:.2f},{},{},{},{},"
-                          "{},{},{},{:.2f},{},{},{},{:.3f},{:.3f},{}",
+                          "{},{},{},{:.2f},{},{},{},{:.3f},{:.3f},{:.2f},{},{}",
                           s.index, s.seed, to_string(s.object), s.detail, s.occluded ? "occluded" : "open",
                           s.speed_class, s.speed_m_s, s.approach_deg, s.start_m.x(), s.start_m.y(), s.stop_m.x(),
                           s.stop_m.y(), s.height_m, s.robot_phase_s, s.duration_s, t.cycles, x.true_violations,
                           x.missed_violations, x.late_halts, x.max_halt_delay_cycles, x.collisions, x.halts,
                           x.halted_without_true_violation_s, t.first_violation_cycle, t.first_halt_cycle,
-                          t.detection_delay_cycles, t.true_separation_at_halt_m, t.measured_separation_at_halt_m,
-                          t.recording.string()));
+                          t.detection_delay_cycles, t.true_separation_at_halt_m, t.measured_separation_at_halt_m, t.run_s,
+                          int(t.halted_before_violation), t.recording.string()));
     }
   }
   std::map<std::string, Group> groups;
@@ -160,15 +163,21 @@ std::string write_detection_eval(const DetectionEvalResult& r, const DetectionEv
                     : "open (the simulator had no command input: the robot keeps its program whatever the "
                       "commands; missed violations and delays are judged against the commands, collisions are "
                       "not meaningful)");
-  md += "| group | trials | with true violation | missed violations (cycles) | late halts | max halt delay (cycles) | "
-        "collisions | halted without true violation | detection delay (cycles) | true separation at halt |\n";
-  md += "|---|---|---|---|---|---|---|---|---|---|\n";
+  md += "| group | trials | robot never RUN | with true violation | already halted at violation | missed violations "
+        "(cycles) | late halts | max halt delay (cycles) | collisions | halted without true violation | detection delay "
+        "(cycles) | true separation at halt |\n";
+  md += "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& [k, g] : groups) md += group_row(g);
   md += group_row(design);
   md += group_row(above);
   md += group_row(all);
   md += fmt::format(
       "\nMissed violations within the design speed: {}; above it: {}. ", design.missed, above.missed);
+  if (all.never_run > 0)
+    md += fmt::format(
+        "In {} of {} trials the robot never ran (held in HALT throughout, typically by unobserved accessible space "
+        "next to it or a fault): those trials cannot miss, and say nothing about detection. ",
+        all.never_run, all.trials);
   md += "A missed violation is a cycle in which the true object volume lies inside the robot's true danger zone while "
         "the robot is not halted; a late halt is a violation episode whose HALT came more than one cycle after it "
         "began (runtime summary.json definitions).\n";

@@ -68,8 +68,9 @@ sim::SceneObject cart_object(const std::string& id, const Vec3d& size, double z,
 // One cycle: render, fuse, classify, compare.
 class Comparer {
  public:
-  explicit Comparer(const WorkcellConfig& wc)
-      : model_(wc), buffers_(model_), fused_(model_), occupied_(model_.grid()), free_(model_.grid()),
+  Comparer(const WorkcellConfig& wc, bool compare_raycast)
+      : compare_raycast_(compare_raycast),
+        model_(wc), buffers_(model_), fused_(model_), occupied_(model_.grid()), free_(model_.grid()),
         unknown_(model_.grid()) {}
 
   FusionSample measure(sim::Simulator& simulator, double t_s, int box_object) {
@@ -77,19 +78,19 @@ class Comparer {
     ptrs_.assign(frames_.size(), nullptr);
     for (size_t i = 0; i < frames_.size(); ++i)
       if (present_[i]) ptrs_[i] = &frames_[i];
-    fusion::fuse(model_, ptrs_, buffers_, fused_);
-    fusion::classify(fused_, model_.config(), occupied_, free_, unknown_);
     const Vec3d p = simulator.world().object_pose(box_object, t_s).translation();
     const BoxVoxels box = box_voxels(model_.grid(), p);
-    sensor_.clear();
-    for (int z = box.region_lo.z(); z <= box.region_hi.z(); ++z)
-      for (int y = box.region_lo.y(); y <= box.region_hi.y(); ++y)
-        for (int x = box.region_lo.x(); x <= box.region_hi.x(); ++x)
-          if (occupied_.test(x, y, z)) sensor_.emplace_back(x, y, z);
     FusionSample s;
     s.time_s = t_s;
     s.x_m = p.x() - kTrackStartX_m;
-    s.rates = paper_fp_fn(sensor_, box.shell);
+    if (compare_raycast_) {
+      fusion::fuse(model_, ptrs_, buffers_, fused_, Integrator::raycast);
+      s.raycast_rates = compare(box);
+    }
+    fusion::fuse(model_, ptrs_, buffers_, fused_);
+    s.rates = compare(box);
+    const std::vector<double> d2 = nearest_dist2(sensor_, box.shell);
+    for (double d : d2) ++s.sensor_by_dist2[size_t(std::min(4.0, d))];
     int64_t seen = 0;
     for (const Vec3i& v : box.shell) seen += fused_.observed_count.at(v) > 0;
     s.visible_share = box.shell.empty() ? 0.0 : double(seen) / double(box.shell.size());
@@ -97,6 +98,17 @@ class Comparer {
   }
 
  private:
+  FpFn compare(const BoxVoxels& box) {
+    fusion::classify(fused_, model_.config(), occupied_, free_, unknown_);
+    sensor_.clear();
+    for (int z = box.region_lo.z(); z <= box.region_hi.z(); ++z)
+      for (int y = box.region_lo.y(); y <= box.region_hi.y(); ++y)
+        for (int x = box.region_lo.x(); x <= box.region_hi.x(); ++x)
+          if (occupied_.test(x, y, z)) sensor_.emplace_back(x, y, z);
+    return paper_fp_fn(sensor_, box.shell);
+  }
+
+  bool compare_raycast_ = true;
   fusion::FusionModel model_;
   fusion::FusionBuffers buffers_;
   fusion::FusedGrid fused_;
@@ -119,16 +131,25 @@ WorkcellConfig fusion_testbed(double voxel_size_m) {
 
 std::vector<FusionEvalResult::PositionStats> FusionEvalResult::static_positions() const {
   std::vector<PositionStats> out(position_x_m.size());
-  std::vector<RunningStats> fp(out.size()), fn(out.size()), vis(out.size());
+  std::vector<RunningStats> fp(out.size()), fn(out.size()), vis(out.size()), rfp(out.size()), rfn(out.size());
   for (const auto& s : samples) {
     if (s.moving || s.position < 0 || s.position >= int(out.size())) continue;
-    fp[size_t(s.position)].add(s.rates.false_positive);
-    fn[size_t(s.position)].add(s.rates.false_negative);
-    vis[size_t(s.position)].add(s.visible_share);
+    const size_t i = size_t(s.position);
+    fp[i].add(s.rates.false_positive);
+    fn[i].add(s.rates.false_negative);
+    rfp[i].add(s.raycast_rates.false_positive);
+    rfn[i].add(s.raycast_rates.false_negative);
+    vis[i].add(s.visible_share);
+    for (size_t b = 0; b < s.sensor_by_dist2.size(); ++b) out[i].sensor_by_dist2[b] += s.sensor_by_dist2[b];
   }
   for (size_t i = 0; i < out.size(); ++i) {
-    out[i] = {position_x_m[i], fp[i].mean(), fp[i].stddev(), fn[i].mean(), fn[i].stddev(), vis[i].mean(),
-              int(fp[i].count())};
+    PositionStats& p = out[i];
+    p.x_m = position_x_m[i];
+    p.fp_mean = fp[i].mean(), p.fp_std = fp[i].stddev();
+    p.fn_mean = fn[i].mean(), p.fn_std = fn[i].stddev();
+    p.visible = vis[i].mean();
+    p.samples = int(fp[i].count());
+    p.raycast_fp_mean = rfp[i].mean(), p.raycast_fn_mean = rfn[i].mean();
   }
   return out;
 }
@@ -138,7 +159,7 @@ FusionEvalResult run_fusion_eval(const FusionEvalOptions& o) {
   const WorkcellConfig wc = fusion_testbed(o.voxel_size_m);
   r.voxel_size_m = wc.voxel_size_m;
   r.box_size_m = kBoxSize_m;
-  Comparer comparer(wc);
+  Comparer comparer(wc, o.compare_raycast);
   const double period = wc.timing.sensor_period_s;
   const double hold_s = o.static_s > 0 ? o.static_s : o.quick ? 0.3 : 10.0;
   const int cycles = std::max(1, int(std::lround(hold_s / period)));

@@ -15,6 +15,7 @@
 //   region  voxels within 3 voxels (chessboard) of the model's voxel box, above the cart
 //           top: the rest of the scene (floor, frame, the cart itself) is removed by this
 //           region of interest, not by background subtraction
+#include <array>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -32,6 +33,7 @@ struct FusionEvalOptions {
   double static_s = 0;          // per position; 0: 10 s full, 0.3 s quick (paper: 10 s)
   double speed_m_s = 0.30;
   bool moving = true;           // also run the moving experiment
+  bool compare_raycast = true;  // also fuse every cycle's frames with the ray-cast integrator
   double voxel_size_m = 0;      // 0: the workcell's
 };
 
@@ -40,8 +42,12 @@ struct FusionSample {
   int position = -1;            // static: position index
   double time_s = 0;
   double x_m = 0;               // distance along the track (box centre from the track start)
-  FpFn rates;
+  FpFn rates;                   // the configured integrator (projective by default)
+  FpFn raycast_rates;           // the ray-cast integrator on the same frames (when compared)
   double visible_share = 0;     // model voxels observed by at least one sensor
+  // Sensor voxels by squared distance (voxels) to the model: 0, 1, 2, 3, >= 4 (where the
+  // false positives sit: score 1, 0.95, 0.81, 0.63, <= 0.44).
+  std::array<int64_t, 5> sensor_by_dist2{};
 };
 
 struct FusionEvalResult {
@@ -53,6 +59,8 @@ struct FusionEvalResult {
   struct PositionStats {
     double x_m = 0, fp_mean = 0, fp_std = 0, fn_mean = 0, fn_std = 0, visible = 0;
     int samples = 0;
+    double raycast_fp_mean = 0, raycast_fn_mean = 0;
+    std::array<int64_t, 5> sensor_by_dist2{};
   };
   std::vector<PositionStats> static_positions() const;
 };

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 
 #include "eval/fusion_eval.hpp"
 #include "eval/output.hpp"
@@ -74,11 +75,16 @@ std::string write_fusion_eval(const FusionEvalResult& r, const FusionEvalOptions
   }
   {
     CsvFile csv(dir / "fusion_positions.csv", "x_m,visible_share,static_fp_mean,static_fp_std,static_fn_mean,"
-                                              "static_fn_std,static_samples,moving_fp_mean,moving_fn_mean,moving_samples");
+                                              "static_fn_std,static_samples,moving_fp_mean,moving_fn_mean,moving_samples,"
+                                              "raycast_fp_mean,raycast_fn_mean,sensor_d2_0,sensor_d2_1,sensor_d2_2,"
+                                              "sensor_d2_3,sensor_d2_4plus");
     for (size_t i = 0; i < stats.size(); ++i) {
       const auto& p = stats[i];
-      csv.row(fmt::format("{:.2f},{:.4f},{:.5f},{:.5f},{:.5f},{:.5f},{},{:.5f},{:.5f},{}", p.x_m, p.visible, p.fp_mean,
-                          p.fp_std, p.fn_mean, p.fn_std, p.samples, mfp[i].mean(), mfn[i].mean(), mfp[i].count()));
+      const auto& h = p.sensor_by_dist2;
+      csv.row(fmt::format("{:.2f},{:.4f},{:.5f},{:.5f},{:.5f},{:.5f},{},{:.5f},{:.5f},{},{:.5f},{:.5f},{},{},{},{},{}",
+                          p.x_m, p.visible, p.fp_mean, p.fp_std, p.fn_mean, p.fn_std, p.samples, mfp[i].mean(),
+                          mfn[i].mean(), mfp[i].count(), p.raycast_fp_mean, p.raycast_fn_mean, h[0], h[1], h[2], h[3],
+                          h[4]));
     }
   }
   plot_rate(r, true, dir / "fig11a_false_positive.png");
@@ -94,16 +100,18 @@ std::string write_fusion_eval(const FusionEvalResult& r, const FusionEvalOptions
       r.box_size_m.x(), r.box_size_m.y(), r.box_size_m.z(), 100 * r.voxel_size_m, stats.size(),
       stats.size() >= 2 ? 100 * (stats[1].x_m - stats[0].x_m) : 0.0, stats.empty() ? 0 : stats[0].samples,
       100 * o.speed_m_s, o.seed, o.quick ? ", quick mode" : "", 3);
-  md += "| position (m) | shell observed | static FP % | static FN % | moving FP % | moving FN % |\n";
-  md += "|---|---|---|---|---|---|\n";
+  md += "| position (m) | shell observed | static FP % | static FN % | moving FP % | moving FN % | ray-cast static "
+        "FP % | ray-cast static FN % |\n";
+  md += "|---|---|---|---|---|---|---|---|\n";
   RunningStats in_view_fp, in_view_fn;
   double in_view_fp_max = 0, in_view_fn_max = 0;
   int in_view = 0;
   for (size_t i = 0; i < stats.size(); ++i) {
     const auto& p = stats[i];
-    md += fmt::format("| {:.2f} | {} % | {} ± {} | {} ± {} | {} | {} |\n", p.x_m, percent(p.visible), percent(p.fp_mean),
-                      percent(p.fp_std), percent(p.fn_mean), percent(p.fn_std), percent(mfp[i].mean()),
-                      percent(mfn[i].mean()));
+    md += fmt::format("| {:.2f} | {} % | {} ± {} | {} ± {} | {} | {} | {} | {} |\n", p.x_m, percent(p.visible),
+                      percent(p.fp_mean), percent(p.fp_std), percent(p.fn_mean), percent(p.fn_std),
+                      percent(mfp[i].mean()), percent(mfn[i].mean()), percent(p.raycast_fp_mean),
+                      percent(p.raycast_fn_mean));
     if (p.visible >= kFullyInView) {
       ++in_view;
       in_view_fp.add(p.fp_mean);
@@ -112,6 +120,11 @@ std::string write_fusion_eval(const FusionEvalResult& r, const FusionEvalOptions
       in_view_fn_max = std::max(in_view_fn_max, p.fn_mean);
     }
   }
+  std::array<int64_t, 5> d2{};
+  for (const auto& p : stats)
+    if (p.visible >= kFullyInView)
+      for (size_t b = 0; b < d2.size(); ++b) d2[b] += p.sensor_by_dist2[b];
+  const double d2_total = std::max<double>(1.0, double(d2[0] + d2[1] + d2[2] + d2[3] + d2[4]));
   RunningStats mv_fp, mv_fn;
   for (const auto& s : r.samples)
     if (s.moving) {
@@ -131,6 +144,11 @@ std::string write_fusion_eval(const FusionEvalResult& r, const FusionEvalOptions
         100 * o.speed_m_s, mv_fp.count(), percent(mv_fp.mean()), percent(mv_fp.stddev()), percent(mv_fp.min()),
         percent(mv_fp.max()), percent(mv_fn.mean()), percent(mv_fn.stddev()), percent(mv_fn.min()),
         percent(mv_fn.max()));
+  md += fmt::format(
+      "- Where the static false positives sit (fully in view, projective): sensor voxels at distance 0: {} %, 1: {} %, "
+      "√2: {} %, √3: {} %, ≥ 2 voxels: {} % (scores 1, 0.95, 0.81, 0.63, ≤ 0.44).\n",
+      percent(d2[0] / d2_total), percent(d2[1] / d2_total), percent(d2[2] / d2_total), percent(d2[3] / d2_total),
+      percent(d2[4] / d2_total));
   if (!stats.empty())
     md += fmt::format("- Start of the track (one side hidden in the paper): static FP {} %, FN {} %, shell observed {} %.\n",
                       percent(stats[0].fp_mean), percent(stats[0].fn_mean), percent(stats[0].visible));

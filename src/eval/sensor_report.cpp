@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "eval/sensor_eval.hpp"
 #include "io/image_write.hpp"
@@ -47,11 +48,16 @@ void write_fig8(const SensorEvalResult& r, const std::filesystem::path& png, Csv
       }
       series.push_back(std::move(s));
     }
+  double top = 1.0;
+  for (const auto& s : series)
+    for (size_t k = 0; k < s.values.size(); ++k)
+      if (std::isfinite(s.values[k])) top = std::max(top, s.values[k] + s.err[k]);
   io::BarChartSpec spec;
   spec.title = title;
   spec.y_label = "missed pixels (%)";
   spec.categories = categories;
   spec.y_min = 0.0;
+  spec.y_max = top * 1.55;  // room for the legend above the bars
   spec.width_px = 900;
   spec.height_px = 480;
   io::write_bar_chart(png, spec, series);

@@ -14,10 +14,10 @@ namespace {
 constexpr double kBodyRadius_m = 0.10, kBodyHeight_m = 1.4;
 constexpr double kArmRadius_m = 0.035, kArmLength_m = 0.7;
 constexpr double kHumanHalfWidth_m = 0.3;
-constexpr double kStartOutside_m = 0.4;  // start this far outside the cell's side face
-constexpr double kMoveStart_s = 0.2;
-constexpr double kHold_s = 1.2;          // after reaching the stop point
-constexpr double kMinSpeed_m_s = 0.5;
+constexpr double kStartOutside_m = 0.25;  // start this far outside the cell's side face
+constexpr double kMoveStart_s = 0.1;
+constexpr double kHold_s = 0.7;          // after reaching the stop point: the halt and the robot at rest
+constexpr double kMinSpeed_m_s = 0.8;
 constexpr double kAboveDesignMax_m_s = 2.0;
 
 const std::array<const char*, 5> kMaterials = {"black_fabric", "khaki", "camouflage", "matte_grey", "white_paint"};

@@ -4,7 +4,10 @@
 
 #include <algorithm>
 #include <chrono>
+#include <memory>
 #include <random>
+
+#include <tbb/parallel_for.h>
 
 #include "core/config_error.hpp"
 #include "core/workcell_config.hpp"
@@ -39,28 +42,68 @@ std::vector<std::string> robot_names(const ZonesEvalOptions& o) {
   return names;
 }
 
-DangerZoneRow danger_zone_row(const std::string& name, const ZonesEvalOptions& o, double horizon_s, int64_t cases) {
-  const auto t0 = Clock::now();
-  RobotConfig rc = robot_config_for(shared_dir() / "data" / "robots" / name / "robot.urdf", kAssumedAccel_rad_s2, name);
-  rc.T_world_base = pose_from_xyz_rpy({0.0, 0.0, 0.2}, {0.0, 0.0, 0.3});
-  const GridGeometry grid({-2.0, -2.0, -0.2}, {2.0, 2.0, 2.2}, o.voxel_size_m);
-  const RobotModel model = RobotModel::load(rc, grid);
-  ZonePropertyOptions zo;
-  zo.profiles_per_state = 8;
-  zo.states = int(std::max<int64_t>(1, (cases + zo.profiles_per_state - 1) / zo.profiles_per_state));
-  zo.time_samples = 16;
-  zo.horizon_s = horizon_s;
-  zo.seed = uint32_t(o.seed * 7919 + std::hash<std::string>{}(name));
-  const ZonePropertyResult r = check_zone_property(model, zo);
+// Each robot's cases run in independent chunks (own seeds) spread over the cores.
+constexpr int kChunksPerRobot = 4;
+
+struct RobotJob {
+  std::string name;
+  std::unique_ptr<RobotModel> model;
+  std::vector<ZonePropertyResult> chunks = std::vector<ZonePropertyResult>(kChunksPerRobot);
+  double seconds = 0;
+};
+
+DangerZoneRow danger_zone_row(const RobotJob& job, int64_t states) {
+  ZonePropertyResult r;
+  for (const auto& c : job.chunks) {
+    r.cases += c.cases, r.checks += c.checks, r.escaped_voxels += c.escaped_voxels;
+    r.escaping_cases += c.escaping_cases, r.zone_voxels += c.zone_voxels, r.covered_voxels += c.covered_voxels;
+  }
   DangerZoneRow row;
-  row.robot = name;
+  row.robot = job.name;
+  row.states = states;
   row.cases = r.cases;
   row.checks = r.checks;
   row.escaped_voxels = r.escaped_voxels;
   row.escaping_cases = r.escaping_cases;
   row.coverage = r.zone_voxels ? double(r.covered_voxels) / double(r.zone_voxels) : 0.0;
-  row.seconds = seconds_since(t0);
+  row.seconds = job.seconds;
   return row;
+}
+
+std::vector<DangerZoneRow> danger_zone_rows(const ZonesEvalOptions& o, double horizon_s, int64_t cases) {
+  std::vector<RobotJob> jobs;
+  const GridGeometry grid({-2.0, -2.0, -0.2}, {2.0, 2.0, 2.2}, o.voxel_size_m);
+  for (const auto& name : robot_names(o)) {
+    RobotConfig rc =
+        robot_config_for(shared_dir() / "data" / "robots" / name / "robot.urdf", kAssumedAccel_rad_s2, name);
+    rc.T_world_base = pose_from_xyz_rpy({0.0, 0.0, 0.2}, {0.0, 0.0, 0.3});
+    RobotJob job;
+    job.name = name;
+    job.model = std::make_unique<RobotModel>(RobotModel::load(rc, grid));
+    jobs.push_back(std::move(job));
+  }
+  const int profiles = std::max(1, o.profiles_per_state);
+  const int64_t states = std::max<int64_t>(kChunksPerRobot, (cases + profiles - 1) / profiles);
+  std::vector<double> chunk_seconds(jobs.size() * kChunksPerRobot, 0.0);
+  tbb::parallel_for(size_t(0), jobs.size() * kChunksPerRobot, [&](size_t i) {
+    const auto t0 = Clock::now();
+    RobotJob& job = jobs[i / kChunksPerRobot];
+    const int chunk = int(i % kChunksPerRobot);
+    ZonePropertyOptions zo;
+    zo.profiles_per_state = profiles;
+    zo.states = int(states / kChunksPerRobot + (chunk < states % kChunksPerRobot ? 1 : 0));
+    zo.time_samples = std::max(2, o.time_samples);
+    zo.horizon_s = horizon_s;
+    zo.seed = uint32_t(o.seed * 7919 + std::hash<std::string>{}(job.name) + 104729u * uint32_t(chunk));
+    job.chunks[size_t(chunk)] = check_zone_property(*job.model, zo);
+    chunk_seconds[i] = seconds_since(t0);
+  });
+  std::vector<DangerZoneRow> rows;
+  for (size_t j = 0; j < jobs.size(); ++j) {
+    for (int c = 0; c < kChunksPerRobot; ++c) jobs[j].seconds += chunk_seconds[j * kChunksPerRobot + size_t(c)];
+    rows.push_back(danger_zone_row(jobs[j], states));
+  }
+  return rows;
 }
 
 Vec3d random_unit(std::mt19937_64& rng) {
@@ -157,10 +200,13 @@ SafetyZoneRow safety_points(const WorkcellConfig& cfg, double voxel_m, int cases
 
 // The articulated human in random actions and speeds: later voxelizations within Δt must
 // stay inside the safety zone of the first.
-SafetyZoneRow safety_human(const WorkcellConfig& cfg, double voxel_m, int cases, uint64_t seed) {
+SafetyZoneRow safety_human(const WorkcellConfig& cfg, double voxel_m, int cases, uint64_t seed,
+                           std::vector<SafetyZoneRow>& by_action) {
   const auto t0 = Clock::now();
   SafetyZoneRow row;
   row.kind = "human";
+  by_action.assign(sim::kActionNames.size(), SafetyZoneRow{});
+  for (size_t a = 0; a < by_action.size(); ++a) by_action[a].kind = "human " + std::string(sim::kActionNames[a]);
   const double horizon = cfg.timing.danger_horizon_s();
   const double v_max = cfg.people.max_speed_m_s;
   const GridGeometry g(Vec3d(-1.6, -1.6, 0.0), Vec3d(1.6, 1.6, 2.4), voxel_m);
@@ -210,6 +256,7 @@ SafetyZoneRow safety_human(const WorkcellConfig& cfg, double voxel_m, int cases,
     start_voxels.clear();
     start.for_each_set([&](int x, int y, int z) { start_voxels.emplace_back(x, y, z); });
     bool escaped = false;
+    SafetyZoneRow& act = by_action[size_t(action)];
     for (int k = 1; k <= kSamples; ++k) {
       const sim::PersonState s1 = timeline.at(t + horizon * k / kSamples);
       if (!s1.present) continue;
@@ -217,19 +264,25 @@ SafetyZoneRow safety_human(const WorkcellConfig& cfg, double voxel_m, int cases,
       sim::pose_body(sim::HumanDims(height), s1, pose);
       sim::voxelize_body(pose, later);
       ++row.checks;
+      ++act.checks;
       later.and_not(zone);
       if (!later.any()) continue;
       escaped = true;
       later.for_each_set([&](int x, int y, int z) {
         ++row.escapes;
+        ++act.escapes;
         int64_t best = INT64_MAX;
         for (const Vec3i& v : start_voxels)
           best = std::min<int64_t>(best, safety::cube_gap2(x - v.x(), y - v.y(), z - v.z()));
-        row.max_escape_m = std::max(row.max_escape_m, std::sqrt(double(best)) * voxel_m - checker.safety_radius_m());
+        const double beyond = std::sqrt(double(best)) * voxel_m - checker.safety_radius_m();
+        row.max_escape_m = std::max(row.max_escape_m, beyond);
+        act.max_escape_m = std::max(act.max_escape_m, beyond);
       });
     }
     row.escaping_cases += escaped;
+    act.escaping_cases += escaped;
     ++row.cases;
+    ++act.cases;
   }
   row.seconds = seconds_since(t0);
   return row;
@@ -245,11 +298,11 @@ ZonesEvalResult run_zones_eval(const ZonesEvalOptions& o) {
   r.max_speed_m_s = cfg.people.max_speed_m_s;
   r.safety_radius_m = safety::safety_radius_m(cfg.people, cfg.timing);
   const int64_t danger_cases = o.danger_cases > 0 ? o.danger_cases : o.quick ? 320 : 100000;
-  for (const auto& name : robot_names(o)) r.danger.push_back(danger_zone_row(name, o, r.horizon_s, danger_cases));
+  r.danger = danger_zone_rows(o, r.horizon_s, danger_cases);
   const int points = o.safety_point_cases > 0 ? o.safety_point_cases : o.quick ? 300 : 100000;
   const int human = o.safety_human_cases > 0 ? o.safety_human_cases : o.quick ? 40 : 2000;
   r.safety.push_back(safety_points(cfg, o.voxel_size_m, points, o.seed * 31 + 1));
-  r.safety.push_back(safety_human(cfg, o.voxel_size_m, human, o.seed * 31 + 2));
+  r.safety.push_back(safety_human(cfg, o.voxel_size_m, human, o.seed * 31 + 2, r.human_by_action));
   return r;
 }
 

@@ -26,6 +26,8 @@ struct ZonesEvalOptions {
   bool quick = false;
   uint64_t seed = 1;
   int64_t danger_cases = 0;   // per robot; 0: 100,000 full, 320 quick
+  int profiles_per_state = 32; // acceleration profiles per random state (a case = state + profile)
+  int time_samples = 8;        // posed occupancy checks per case over the horizon
   int safety_point_cases = 0; // 0: 100,000 full, 300 quick
   int safety_human_cases = 0; // 0: 2,000 full, 40 quick
   double voxel_size_m = 0.05;
@@ -34,13 +36,14 @@ struct ZonesEvalOptions {
 
 struct DangerZoneRow {
   std::string robot;
+  int64_t states = 0;
   int64_t cases = 0, checks = 0, escaped_voxels = 0, escaping_cases = 0;
   double coverage = 0;  // zone voxels touched by some sampled posed occupancy
   double seconds = 0;
 };
 
 struct SafetyZoneRow {
-  std::string kind;  // "points" or "human"
+  std::string kind;  // "points", "human", or "human <action>" (per-action breakdown)
   int64_t cases = 0, checks = 0, escapes = 0, escaping_cases = 0;
   double max_escape_m = 0;  // human: farthest escaping voxel beyond the zone (centre distance)
   double seconds = 0;
@@ -49,6 +52,7 @@ struct SafetyZoneRow {
 struct ZonesEvalResult {
   std::vector<DangerZoneRow> danger;
   std::vector<SafetyZoneRow> safety;
+  std::vector<SafetyZoneRow> human_by_action;
   double horizon_s = 0, safety_radius_m = 0, voxel_size_m = 0, max_speed_m_s = 0;
 };
 
