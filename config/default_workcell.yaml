@@ -3,12 +3,11 @@
 # Units are in the key names. `cellguard config dump` prints this file.
 version: 1
 name: paper-testbed
-# The monitored volume ends 0.18 m below the sensors: corner sensors looking down cannot see
-# the layer at their own height, and unseen accessible space counts as possibly a person.
-# The sensors aim at 0.9 m above the centre so that the top of the volume above the robot is seen.
+# Known limitation (docs/placement.md, docs/runtime.md): with corner sensors at 1.98 m, rays
+# through the upper part of the cell end out of range, so much of it stays unknown.
 bounds_m:
   min: [-2.0, -2.0, 0.0]
-  max: [2.0, 2.0, 1.8]
+  max: [2.0, 2.0, 2.0]
 voxel_size_m: 0.05
 
 timing:
@@ -17,7 +16,7 @@ timing:
   robot_stop_time_s: 0.25      # paper: about 400 ms in total
   sync_window_s: 0.035
   cycle_deadline_s: 0.10
-  warning_extra_s: 0.25
+  warning_extra_s: 0.40
 
 people:
   max_speed_m_s: 1.6           # ISO 13855 approach speed
@@ -56,7 +55,7 @@ sensors:
     modality: range
     resolution: {width_px: 176, height_px: 144}
     intrinsics: {fx: 220.0, fy: 231.0, cx: 87.5, cy: 71.5}
-    T_world_sensor: {position_m: [1.95, 1.95, 1.98], look_at_m: [0.0, 0.0, 0.9]}
+    T_world_sensor: {position_m: [1.95, 1.95, 1.98], look_at_m: [0.0, 0.0, 0.5]}
     frame_rate_hz: 30
     phase_s: 0.0
     range_m: {min: 0.1, max: 5.0}
@@ -65,7 +64,7 @@ sensors:
     modality: range
     resolution: {width_px: 176, height_px: 144}
     intrinsics: {fx: 220.0, fy: 231.0, cx: 87.5, cy: 71.5}
-    T_world_sensor: {position_m: [-1.95, -1.95, 1.98], look_at_m: [0.0, 0.0, 0.9]}
+    T_world_sensor: {position_m: [-1.95, -1.95, 1.98], look_at_m: [0.0, 0.0, 0.5]}
     frame_rate_hz: 30
     phase_s: 0.011
     range_m: {min: 0.1, max: 5.0}
@@ -74,7 +73,7 @@ sensors:
     modality: stereo
     resolution: {width_px: 512, height_px: 320}
     intrinsics: {fx: 426.0, fy: 386.0, cx: 255.5, cy: 159.5}
-    T_world_sensor: {position_m: [-1.95, 1.95, 1.98], look_at_m: [0.0, 0.0, 0.9]}
+    T_world_sensor: {position_m: [-1.95, 1.95, 1.98], look_at_m: [0.0, 0.0, 0.5]}
     frame_rate_hz: 30
     phase_s: 0.005
     range_m: {min: 0.5, max: 6.0}
@@ -83,7 +82,7 @@ sensors:
     modality: stereo
     resolution: {width_px: 512, height_px: 320}
     intrinsics: {fx: 426.0, fy: 386.0, cx: 255.5, cy: 159.5}
-    T_world_sensor: {position_m: [1.95, -1.95, 1.98], look_at_m: [0.0, 0.0, 0.9]}
+    T_world_sensor: {position_m: [1.95, -1.95, 1.98], look_at_m: [0.0, 0.0, 0.5]}
     frame_rate_hz: 30
     phase_s: 0.016
     range_m: {min: 0.5, max: 6.0}
@@ -94,6 +93,6 @@ robots:
     urdf: ${shared}/data/robots/ur10e/robot.urdf
     T_world_base: {translation_m: [0.0, 0.0, 0.6], rpy_rad: [0.0, 0.0, 0.0]}
     # UR does not publish acceleration limits; these are conservative assumptions.
-    max_accel_rad_s2: [2.5, 2.5, 3.0, 4.0, 4.0, 4.0]
+    max_accel_rad_s2: [4.0, 4.0, 6.0, 8.0, 8.0, 8.0]
     geometry: collision
     tools: []

@@ -43,7 +43,7 @@ TEST(Cli, ValidateBadConfigsExitTwo) {
   const std::vector<std::string> bad = {
       variant("voxel_size_m: 0.05", "voxel_size_m: -1"),
       variant("voxel_size_m: 0.05", "voxel_size_m: 0"),
-      variant("max: [2.0, 2.0, 1.8]", "max: [-3.0, 2.0, 1.8]"),
+      variant("max: [2.0, 2.0, 2.0]", "max: [-3.0, 2.0, 2.0]"),
       variant("voxel_size_m: 0.05", "voxel_size: 0.05"),
       variant("fx: 220.0", "fx: abc"),
       variant("  - id: range_sw", "  - id: range_ne"),

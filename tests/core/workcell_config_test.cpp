@@ -48,7 +48,7 @@ TEST(WorkcellConfig, DefaultWorkcellLoads) {
   const WorkcellConfig c = default_workcell();
   EXPECT_EQ(c.sensors.size(), 4u);
   EXPECT_EQ(c.robots.size(), 1u);
-  EXPECT_EQ(c.grid().dims(), Vec3i(80, 80, 36));
+  EXPECT_EQ(c.grid().dims(), Vec3i(80, 80, 40));
   EXPECT_NEAR(c.timing.danger_horizon_s(), 0.4, 1e-12);
   EXPECT_TRUE(std::filesystem::exists(c.robots[0].urdf));
   EXPECT_EQ(c.people.max_speed_m_s, 1.6);
