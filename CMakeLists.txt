@@ -15,6 +15,11 @@ option(CELLGUARD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSani
 option(CELLGUARD_BENCH "Build the Google Benchmark executables" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# GCC 12 reports false -Wrestrict positives inside libstdc++'s std::string at -O2/-O3
+# (GCC bug 105329); they point at char_traits.h, never at our code.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 if(CELLGUARD_WERROR)
   add_compile_options(-Werror)
 endif()
