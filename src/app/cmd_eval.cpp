@@ -57,6 +57,8 @@ void register_eval(CLI::App& app, CommandResult& result) {
   auto* fusion = add_eval(eval, "fusion", "Fused-grid accuracy on a box pulled along a track (paper Fig. 11)", fa);
   fusion->add_option("--voxel-size", fo->voxel_size_m, "voxel size in metres (0: the workcell's)");
   fusion->add_option("--static-s", fo->static_s, "seconds per static position (0: mode default)");
+  fusion->add_option("--static-samples", fo->static_samples, "cycles evaluated per static position (0: mode default)");
+  fusion->add_option("--moving-step", fo->moving_step, "evaluate every n-th moving cycle (0: mode default)");
   fusion->callback([&result, fa, fo] {
     result.action = [fa, fo] {
       fo->quick = fa->quick;

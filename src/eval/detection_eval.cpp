@@ -74,6 +74,8 @@ TrialResult run_trial(const runtime::Pipeline& pipeline, const background::Backg
   r.closed_loop = has_closed_loop<sim::Simulator>;
   bool seen_run = false;
   runtime::Command last_command = runtime::Command::halt;
+  const safety::ZoneStencil stencil(safety::ZoneRadius(cycle.safety_radius_m(), cfg.voxel_size_m));
+  BitGrid object(pipeline.grid()), zone(pipeline.grid());
   std::string last_cause;
   while (simulator.next(in)) {
     for (auto& s : in.sensors)
@@ -84,8 +86,24 @@ TrialResult run_trial(const runtime::Pipeline& pipeline, const background::Backg
       command(simulator, int(k), in.time_s + cfg.timing.processing_latency_s,
               speed_factor(report.robots[k].command, cfg.safety));
     const sim::GroundTruth& gt = simulator.truth();
-    monitor.evaluate(spec.object == TestObject::human ? gt.person_occupancy : gt.object_occupancy, gt.robots, truth);
+    const std::vector<BitGrid>& objects = spec.object == TestObject::human ? gt.person_occupancy : gt.object_occupancy;
+    monitor.evaluate(objects, gt.robots, truth);
     summary.add(report, &truth);
+    object.clear();
+    for (const BitGrid& g : objects)
+      if (g.geometry() == object.geometry()) object |= g;
+    if (object.any()) {
+      ++r.present_cycles;
+      if (r.first_present_cycle < 0) r.first_present_cycle = r.cycles;
+      if (r.first_seen_cycle < 0 && object.intersects(cycle.foreground().observed)) r.first_seen_cycle = r.cycles;
+      zone.clear();
+      safety::materialize_safety_zone(cycle.component_buffers(), -1, stencil, zone);
+      object.and_not(zone);
+      if (object.any()) {
+        ++r.uncovered_cycles;
+        if (!truth.empty() && truth[0].inside) ++r.uncovered_inside_cycles;
+      }
+    }
     if (!report.robots.empty() && !truth.empty()) {
       const runtime::RobotReport& rr = report.robots[0];
       const bool halted = rr.command == runtime::Command::halt;

@@ -74,6 +74,13 @@ struct TrialResult {
   double measured_separation_at_halt_m = -1;  // what the system measured then
   bool closed_loop = false;
   double run_s = 0;                  // time the robot spent in RUN (never RUN: always held)
+  // Perception, independent of the robot's state (a robot held in HALT cannot miss, so
+  // these say whether it would have been protected had it been running):
+  int present_cycles = 0;            // cycles with some true object voxel inside the grid
+  int first_seen_cycle = -1;         // first cycle observed foreground meets the true volume
+  int first_present_cycle = -1;
+  int uncovered_cycles = 0;          // some true voxel outside every safety zone (blob < N_p too)
+  int uncovered_inside_cycles = 0;   // ... while the object is inside the true danger zone
   bool halted_before_violation = false;  // already HALTed when the first true violation began
   std::filesystem::path recording;  // set when the trial missed and was recorded
 };

@@ -19,6 +19,9 @@ struct Group {
   int trials = 0, violating = 0, missed_trials = 0, late_trials = 0, false_halt_trials = 0, collision_trials = 0;
   int64_t missed = 0, late = 0, collisions = 0, true_violations = 0;
   int max_delay = -1, never_run = 0, halted_before = 0;
+  int64_t present = 0, uncovered = 0, uncovered_inside = 0;
+  int uncovered_inside_trials = 0;
+  RunningStats seen_delay;
   double false_halt_s = 0, duration_s = 0;
   RunningStats delay, separation;
 };
@@ -38,6 +41,11 @@ void add(Group& g, const TrialResult& t) {
   g.violating += x.true_violations > 0;
   g.never_run += t.run_s <= 0;
   g.halted_before += t.halted_before_violation;
+  g.present += t.present_cycles;
+  g.uncovered += t.uncovered_cycles;
+  g.uncovered_inside += t.uncovered_inside_cycles;
+  g.uncovered_inside_trials += t.uncovered_inside_cycles > 0;
+  if (t.first_seen_cycle >= 0 && t.first_present_cycle >= 0) g.seen_delay.add(t.first_seen_cycle - t.first_present_cycle);
   g.missed += x.missed_violations;
   g.missed_trials += x.missed_violations > 0;
   g.late += x.late_halts;
@@ -51,6 +59,14 @@ void add(Group& g, const TrialResult& t) {
   g.max_delay = std::max(g.max_delay, x.max_halt_delay_cycles);
   if (t.detection_delay_cycles >= 0) g.delay.add(t.detection_delay_cycles);
   if (t.first_halt_cycle >= 0 && t.true_separation_at_halt_m >= 0) g.separation.add(t.true_separation_at_halt_m);
+}
+
+std::string perception_row(const Group& g) {
+  return fmt::format("| {} | {} | {} | {} % | {} ({} trials) | {} |\n", g.name, g.trials, g.present,
+                     percent(g.present ? double(g.uncovered) / double(g.present) : 0.0), g.uncovered_inside,
+                     g.uncovered_inside_trials,
+                     g.seen_delay.count() ? fmt::format("{:.1f} (max {:.0f})", g.seen_delay.mean(), g.seen_delay.max())
+                                          : "—");
 }
 
 std::string group_row(const Group& g) {
@@ -74,19 +90,21 @@ std::string write_detection_eval(const DetectionEvalResult& r, const DetectionEv
                 "height_m,robot_phase_s,duration_s,cycles,true_violations,missed_violations,late_halts,"
                 "max_halt_delay_cycles,collisions,halts,halted_without_true_violation_s,first_violation_cycle,"
                 "first_halt_cycle,detection_delay_cycles,true_separation_at_halt_m,measured_separation_at_halt_m,"
-                "run_s,halted_before_violation,recording");
+                "run_s,halted_before_violation,present_cycles,first_present_cycle,first_seen_cycle,uncovered_cycles,"
+                "uncovered_inside_cycles,recording");
     for (const auto& t : r.trials) {
       const auto& s = t.spec;
       const auto& x = t.totals;
       csv.row(fmt::format("{},{},{},{},{},{},{:.3f},{:.1f},{:.3f},{:.3f},{:.3f},{:.3f},{:.2f},{:.2f},{:.2f},{},{},{},{},"
-                          "{},{},{},{:.2f},{},{},{},{:.3f},{:.3f},{:.2f},{},{}",
+                          "{},{},{},{:.2f},{},{},{},{:.3f},{:.3f},{:.2f},{},{},{},{},{},{},{}",
                           s.index, s.seed, to_string(s.object), s.detail, s.occluded ? "occluded" : "open",
                           s.speed_class, s.speed_m_s, s.approach_deg, s.start_m.x(), s.start_m.y(), s.stop_m.x(),
                           s.stop_m.y(), s.height_m, s.robot_phase_s, s.duration_s, t.cycles, x.true_violations,
                           x.missed_violations, x.late_halts, x.max_halt_delay_cycles, x.collisions, x.halts,
                           x.halted_without_true_violation_s, t.first_violation_cycle, t.first_halt_cycle,
                           t.detection_delay_cycles, t.true_separation_at_halt_m, t.measured_separation_at_halt_m, t.run_s,
-                          int(t.halted_before_violation), t.recording.string()));
+                          int(t.halted_before_violation), t.present_cycles, t.first_present_cycle, t.first_seen_cycle,
+                          t.uncovered_cycles, t.uncovered_inside_cycles, t.recording.string()));
     }
   }
   std::map<std::string, Group> groups;
@@ -171,6 +189,17 @@ std::string write_detection_eval(const DetectionEvalResult& r, const DetectionEv
   md += group_row(design);
   md += group_row(above);
   md += group_row(all);
+  md += "\n## Perception, independent of the robot's state\n\n";
+  md += "Whether every true voxel of the object lay inside some safety zone (potential-person blob of at least N_p "
+        "voxels grown by the safety radius): a cycle where it did not, while the object was inside the robot's true "
+        "danger zone, is a miss waiting to happen had the robot been running (latent miss). Seen delay: cycles from "
+        "the object's first voxel inside the monitored volume to the first cycle observed foreground meets it.\n\n";
+  md += "| group | trials | cycles present | cycles with uncovered object voxels | latent misses (cycles) | seen delay "
+        "(cycles) |\n|---|---|---|---|---|---|\n";
+  for (const auto& [k, g] : groups) md += perception_row(g);
+  md += perception_row(design);
+  md += perception_row(above);
+  md += perception_row(all);
   md += fmt::format(
       "\nMissed violations within the design speed: {}; above it: {}. ", design.missed, above.missed);
   if (all.never_run > 0)

@@ -162,7 +162,8 @@ FusionEvalResult run_fusion_eval(const FusionEvalOptions& o) {
   Comparer comparer(wc, o.compare_raycast);
   const double period = wc.timing.sensor_period_s;
   const double hold_s = o.static_s > 0 ? o.static_s : o.quick ? 0.3 : 10.0;
-  const int cycles = std::max(1, int(std::lround(hold_s / period)));
+  const int hold_cycles = std::max(1, int(std::lround(hold_s / period)));
+  const int samples = std::min(hold_cycles, o.static_samples > 0 ? o.static_samples : o.quick ? 2 : 10);
   const auto scenario = [&](bool moving, double x_m) {
     sim::Scenario sc = sim::empty_scenario(wc, o.seed);
     sc.name = moving ? "fusion-moving" : "fusion-static";
@@ -191,9 +192,11 @@ FusionEvalResult run_fusion_eval(const FusionEvalOptions& o) {
   for (int k = 0; k < o.positions; ++k) {
     const double x = o.spacing_m * k;
     r.position_x_m.push_back(x);
+    if (k < o.first_position) continue;
     auto simulator = scenario(false, x);
-    for (int c = 0; c < cycles; ++c) {
-      // Start once every sensor has delivered (its phase), then one sample per cycle.
+    for (int k2 = 0; k2 < samples; ++k2) {
+      // From once every sensor has delivered (its phase), evenly spread over the hold.
+      const int c = int(int64_t(k2) * hold_cycles / samples);
       FusionSample s = comparer.measure(*simulator, 0.1 + c * period, kBoxObject);
       s.position = k;
       r.samples.push_back(s);
@@ -203,7 +206,7 @@ FusionEvalResult run_fusion_eval(const FusionEvalOptions& o) {
     auto simulator = scenario(true, 0.0);
     const double end_s = simulator->scenario().duration_s;
     // Quick mode samples every 15th cycle (22.5 cm apart); full mode every cycle.
-    const int step = o.quick ? 15 : 1;
+    const int step = o.moving_step > 0 ? o.moving_step : o.quick ? 15 : 1;
     for (int c = 0;; c += step) {
       const double t = kStartStill_s + c * period;
       if (t > end_s + 1e-9) break;

@@ -29,8 +29,14 @@ struct FusionEvalOptions {
   bool quick = false;
   uint64_t seed = 1;
   int positions = 10;
+  int first_position = 0;       // skip the static positions before this one (tests)
   double spacing_m = 0.30;
   double static_s = 0;          // per position; 0: 10 s full, 0.3 s quick (paper: 10 s)
+  // Cycles evaluated per static position, spread evenly over static_s (the box does not
+  // move: the samples differ only in sensor noise; rendering every cycle of 10 s at ten
+  // positions would take this 2-core machine half an hour). 0: 10 full, 2 quick.
+  int static_samples = 0;
+  int moving_step = 0;          // evaluate every n-th cycle of the moving run; 0: 1 full, 15 quick
   double speed_m_s = 0.30;
   bool moving = true;           // also run the moving experiment
   bool compare_raycast = true;  // also fuse every cycle's frames with the ray-cast integrator

@@ -23,6 +23,7 @@ void plot_rate(const FusionEvalResult& r, bool fp, const std::filesystem::path& 
   st.style = io::Style::line_dots;
   st.color = {31, 119, 180};
   for (const auto& p : stats) {
+    if (p.samples == 0) continue;
     st.x.push_back(p.x_m);
     st.y.push_back(100.0 * (fp ? p.fp_mean : p.fn_mean));
     st.err.push_back(100.0 * (fp ? p.fp_std : p.fn_std));
@@ -93,12 +94,15 @@ std::string write_fusion_eval(const FusionEvalResult& r, const FusionEvalOptions
   std::string md = "# eval fusion — fused-grid accuracy on a box pulled along a track (paper §IV-B, Fig. 11)\n\n";
   md += fmt::format(
       "Box {:.2f} × {:.2f} × {:.2f} m on a 0.25 m cart, track through the default testbed (four sensors, no robot), "
-      "voxel {:.0f} cm; static: {} positions {:.0f} cm apart, {} cycles each; moving at {:.0f} cm/s; seed {}{}. "
+      "voxel {:.0f} cm; static: {} positions {:.0f} cm apart, {} cycles evaluated each (spread over the hold); moving at "
+      "{:.0f} cm/s; seed {}{}. "
       "Model = the box's visible voxel shell, sensor = fused occupied voxels within {} voxels of it above the cart "
       "(region of interest, no background subtraction); measure exactly as in the paper "
       "(Score = exp(ln 0.95 · Dist⁴)).\n\n",
       r.box_size_m.x(), r.box_size_m.y(), r.box_size_m.z(), 100 * r.voxel_size_m, stats.size(),
-      stats.size() >= 2 ? 100 * (stats[1].x_m - stats[0].x_m) : 0.0, stats.empty() ? 0 : stats[0].samples,
+      stats.size() >= 2 ? 100 * (stats[1].x_m - stats[0].x_m) : 0.0, stats.empty() ? 0 : std::max_element(stats.begin(), stats.end(), [](const auto& a, const auto& b) {
+                                             return a.samples < b.samples;
+                                           })->samples,
       100 * o.speed_m_s, o.seed, o.quick ? ", quick mode" : "", 3);
   md += "| position (m) | shell observed | static FP % | static FN % | moving FP % | moving FN % | ray-cast static "
         "FP % | ray-cast static FN % |\n";
@@ -108,6 +112,7 @@ std::string write_fusion_eval(const FusionEvalResult& r, const FusionEvalOptions
   int in_view = 0;
   for (size_t i = 0; i < stats.size(); ++i) {
     const auto& p = stats[i];
+    if (p.samples == 0 && mfp[i].count() == 0) continue;
     md += fmt::format("| {:.2f} | {} % | {} ± {} | {} ± {} | {} | {} | {} | {} |\n", p.x_m, percent(p.visible),
                       percent(p.fp_mean), percent(p.fp_std), percent(p.fn_mean), percent(p.fn_std),
                       percent(mfp[i].mean()), percent(mfn[i].mean()), percent(p.raycast_fp_mean),
@@ -149,7 +154,7 @@ std::string write_fusion_eval(const FusionEvalResult& r, const FusionEvalOptions
       "√2: {} %, √3: {} %, ≥ 2 voxels: {} % (scores 1, 0.95, 0.81, 0.63, ≤ 0.44).\n",
       percent(d2[0] / d2_total), percent(d2[1] / d2_total), percent(d2[2] / d2_total), percent(d2[3] / d2_total),
       percent(d2[4] / d2_total));
-  if (!stats.empty())
+  if (!stats.empty() && stats[0].samples > 0)
     md += fmt::format("- Start of the track (one side hidden in the paper): static FP {} %, FN {} %, shell observed {} %.\n",
                       percent(stats[0].fp_mean), percent(stats[0].fn_mean), percent(stats[0].visible));
   md += "\nFiles: fusion_samples.csv, fusion_positions.csv, fig11a_false_positive.png, fig11b_false_negative.png.\n";
