@@ -27,6 +27,7 @@ people:
   track_gate_m: 0.8
   foot_height_m: 0.3           # people stand on the floor ...
   max_reach_m: 1.2             # ... and reach at most this far from their feet
+  max_body_path_m: 2.5         # foot to fingertip through the body (raised arm)
 
 safety:
   slow_speed_factor: 0.3

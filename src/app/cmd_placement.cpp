@@ -56,6 +56,7 @@ int run_placement(const PlacementArgs& args) {
   const double t_setup = seconds_since(t0);
   placement::EvaluateOptions eval;
   eval.pixel_stride = args.pixel_stride;
+  eval.people = scenario.workcell.people;
   const auto t1 = std::chrono::steady_clock::now();
   const placement::PlacementReport report = placement::report_for(world, {}, eval);
   const double t_report = seconds_since(t1);

@@ -2,6 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <deque>
+#include <tuple>
+
+#include "background/dilation.hpp"
 
 namespace cellguard::background {
 
@@ -11,6 +15,19 @@ namespace {
 // point anywhere in column (x, y) are at most reach apart when the columns' nearest points
 // are; using the cube gap (|d| - 1 voxels per axis) keeps the test conservative.
 int reach_vox(double reach_m, double voxel_m) { return int(std::floor(reach_m / voxel_m)) + 1; }
+
+// Two points joined by a path of length L lie in voxels at most floor(L / voxel) + 1
+// 26-connected steps apart (each step advances the Chebyshev distance by at most one voxel).
+int body_steps(double path_m, double voxel_m) { return int(std::floor(path_m / voxel_m)) + 1; }
+
+// The foot layers [first, end): the voxels below foot_height_m, without the lowest layer when
+// there are two or more. That layer holds the floor's own surface, whose evidence is mixed
+// (rays graze it, hits land in it) and so is often unknown everywhere; the layer above it
+// holds every standing person's shoes and legs (and a lying person's body) all the same.
+std::pair<int, int> foot_range(double foot_height_m, const GridGeometry& g) {
+  const int end = std::clamp(int(std::ceil(foot_height_m / g.voxel_size_m())), 1, g.nz());
+  return {end >= 2 ? 1 : 0, end};
+}
 
 bool within(int dx, int dy, double reach_m, double voxel_m) {
   const double gx = std::max(std::abs(dx) - 1, 0) * voxel_m, gy = std::max(std::abs(dy) - 1, 0) * voxel_m;
@@ -22,9 +39,11 @@ bool within(int dx, int dy, double reach_m, double voxel_m) {
 SupportFilter::SupportFilter(const GridGeometry& geometry, const PeopleConfig& people)
     : geometry_(geometry),
       foot_(size_t(geometry.nx()) * size_t(geometry.ny())),
-      reach_(foot_.size()) {
+      reach_(foot_.size()),
+      passable_(geometry), reached_(geometry), frontier_(geometry), next_(geometry), tmp_(geometry) {
   const double s = geometry.voxel_size_m();
-  foot_layers_ = std::clamp(int(std::ceil(people.foot_height_m / s)), 1, geometry.nz());
+  steps_ = body_steps(people.max_body_path_m, s);
+  std::tie(first_foot_layer_, foot_layers_) = foot_range(people.foot_height_m, geometry);
   const int r = reach_vox(people.max_reach_m, s);
   for (int dy = -r; dy <= r; ++dy) {
     int half = -1;
@@ -37,7 +56,7 @@ SupportFilter::SupportFilter(const GridGeometry& geometry, const PeopleConfig& p
 void SupportFilter::apply(const BitGrid& possible_foot, BitGrid& unobserved) {
   const int nx = geometry_.nx(), ny = geometry_.ny(), nz = geometry_.nz();
   std::fill(foot_.begin(), foot_.end(), 0);
-  for (int z = 0; z < foot_layers_; ++z)
+  for (int z = first_foot_layer_; z < foot_layers_; ++z)
     for (int y = 0; y < ny; ++y) {
       const uint64_t* row = possible_foot.row(y, z);
       for (int w = 0; w < possible_foot.words_per_row(); ++w) {
@@ -61,32 +80,82 @@ void SupportFilter::apply(const BitGrid& possible_foot, BitGrid& unobserved) {
         std::fill(r + std::max(0, x - half), r + std::min(nx, x + half + 1), uint8_t(1));
       }
     }
-  // Clear unobserved voxels in unreachable columns, word by word.
+  // Body voxels: possibly a person, in a column within reach of a possible foot.
+  passable_.copy_from(possible_foot);
+  passable_ |= unobserved;
   for (int y = 0; y < ny; ++y) {
     const uint8_t* r = &reach_[size_t(y) * nx];
-    for (int w = 0; w < unobserved.words_per_row(); ++w) {
+    for (int w = 0; w < passable_.words_per_row(); ++w) {
       uint64_t keep = 0;
       for (int b = 0; b < 64 && w * 64 + b < nx; ++b) keep |= uint64_t(r[w * 64 + b]) << b;
-      for (int z = 0; z < nz; ++z) unobserved.row(y, z)[w] &= keep;
+      for (int z = 0; z < nz; ++z) passable_.row(y, z)[w] &= keep;
     }
   }
+  // Grow from the possible feet through body voxels, one 26-step per round.
+  reached_.clear();
+  for (int z = first_foot_layer_; z < foot_layers_; ++z)
+    for (int y = 0; y < ny; ++y) {
+      const uint64_t* f = possible_foot.row(y, z);
+      uint64_t* r = reached_.row(y, z);
+      for (int w = 0; w < reached_.words_per_row(); ++w) r[w] = f[w];
+    }
+  frontier_.copy_from(reached_);
+  for (int k = 1; k < steps_ && frontier_.any(); ++k) {
+    dilate_cube(frontier_, 1, tmp_, next_);
+    next_ &= passable_;
+    next_.and_not(reached_);
+    reached_ |= next_;
+    frontier_.copy_from(next_);
+  }
+  unobserved &= reached_;
 }
 
 void support_filter_reference(const BitGrid& possible_foot, const PeopleConfig& people, BitGrid& unobserved) {
   const GridGeometry& g = unobserved.geometry();
   const double s = g.voxel_size_m();
-  const int layers = std::clamp(int(std::ceil(people.foot_height_m / s)), 1, g.nz());
+  const auto [first, layers] = foot_range(people.foot_height_m, g);
   const int r = reach_vox(people.max_reach_m, s);
-  BitGrid out = unobserved;
-  unobserved.for_each_set([&](int x, int y, int z) {
-    bool ok = false;
-    for (int dy = -r; dy <= r && !ok; ++dy)
-      for (int dx = -r; dx <= r && !ok; ++dx) {
+  const int steps = body_steps(people.max_body_path_m, s);
+  // A column is within reach when some foot-layer possible foot is (search its disc).
+  auto in_reach = [&](int x, int y) {
+    for (int dy = -r; dy <= r; ++dy)
+      for (int dx = -r; dx <= r; ++dx) {
         if (!within(dx, dy, people.max_reach_m, s) || !g.contains(x + dx, y + dy, 0)) continue;
-        for (int fz = 0; fz < layers && !ok; ++fz) ok = possible_foot.test(x + dx, y + dy, fz);
+        for (int fz = first; fz < layers; ++fz)
+          if (possible_foot.test(x + dx, y + dy, fz)) return true;
       }
-    if (!ok) out.reset(x, y, z);
+    return false;
+  };
+  // Breadth-first from every possible foot at once through possibly-a-person voxels in
+  // columns within reach, at most `steps` voxels long (the foot's own voxel is the first).
+  // This joins a body voxel to the union of all feet's discs, a superset of "its own foot's
+  // disc": conservative, and what the fast kernel computes too.
+  std::vector<int> dist(size_t(g.voxel_count()), -1);
+  std::deque<Vec3i> queue;
+  auto passable = [&](const Vec3i& v) {
+    return g.contains(v) && (possible_foot.test(v) || unobserved.test(v)) && in_reach(v.x(), v.y());
+  };
+  possible_foot.for_each_set([&](int x, int y, int z) {
+    if (z < first || z >= layers || !in_reach(x, y)) return;
+    dist[size_t(g.index(x, y, z))] = 1;
+    queue.push_back(Vec3i(x, y, z));
   });
+  BitGrid out(g);
+  while (!queue.empty()) {
+    const Vec3i v = queue.front();
+    queue.pop_front();
+    if (unobserved.test(v)) out.set(v);
+    const int d = dist[size_t(g.index(v))];
+    if (d >= steps) continue;
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const Vec3i n = v + Vec3i(dx, dy, dz);
+          if (!passable(n) || dist[size_t(g.index(n))] >= 0) continue;
+          dist[size_t(g.index(n))] = d + 1;
+          queue.push_back(n);
+        }
+  }
   unobserved = out;
 }
 

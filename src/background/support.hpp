@@ -6,14 +6,21 @@
 //
 // So an unobserved voxel is kept only if, within max_reach_m horizontally, some foot-layer
 // voxel is not known to be empty (not observed free, not background, not the robot): a place
-// where a foot could be. Why this is needed: corner sensors looking down can only prove space
+// where a foot could be. A body is also connected and made of space that is not known empty:
+// every part of a person is joined to their foot by a path through the body no longer than
+// people.max_body_path_m (foot to the fingertip of a raised arm). So the voxel must also be
+// reachable from such a foot through possibly-a-person voxels within that path length (a
+// person hidden behind a screen cannot put a hand 1 m beyond the screen's far side). The
+// path bound is counted in 26-connected steps (at most max_body_path_m / voxel + 1 of them),
+// which over-approximates every Euclidean path of that length. Why this is needed: corner sensors looking down can only prove space
 // free where their rays end on a surface in range; rays through the upper part of a cell end
 // far outside it (no return), so the upper volume stays unknown even when the floor below is
 // seen empty all around — and without this rule that unknown volume alone would halt every
 // robot whose zone reaches up into it.
 // Assumptions (documented in docs/background.md): nobody climbs on tables or machines or
-// hangs from the frame; feet leave the floor by less than foot_height_m (jumps); the floor is
-// the bottom face of the monitored volume.
+// hangs from the frame; feet leave the floor by less than foot_height_m minus one voxel
+// (jumps; the lowest voxel layer, which holds the floor's own surface, is not a foot layer
+// when there are two or more); the floor is the bottom face of the monitored volume.
 #include <vector>
 
 #include "core/bit_grid.hpp"
@@ -27,19 +34,25 @@ class SupportFilter {
   SupportFilter(const GridGeometry& geometry, const PeopleConfig& people);
 
   // unobserved &= reachable-from-a-possible-foot. possible_foot: voxels that may hold part of
-  // a person (observed foreground or unobserved foreground). No allocation.
+  // a person (observed foreground or unobserved foreground); the body paths run through
+  // possible_foot | unobserved. unobserved may alias possible_foot. No allocation.
   void apply(const BitGrid& possible_foot, BitGrid& unobserved);
+  int body_path_steps() const { return steps_; }
 
-  int foot_layers() const { return foot_layers_; }
+  int first_foot_layer() const { return first_foot_layer_; }  // 1: the floor's own layer is skipped
+  int foot_layers() const { return foot_layers_; }            // one past the last foot layer
   // Reach disc offsets (dx, dy) in voxels; the 2-D footprint map of the last apply().
   const std::vector<uint8_t>& reach_map() const { return reach_; }
 
  private:
   GridGeometry geometry_;
+  int first_foot_layer_ = 0;
   int foot_layers_ = 1;
   std::vector<std::pair<int, int>> disc_rows_;  // (dy, half-width in x)
   std::vector<uint8_t> foot_;                   // nx * ny
   std::vector<uint8_t> reach_;                  // nx * ny
+  int steps_ = 1;
+  BitGrid passable_, reached_, frontier_, next_, tmp_;
 };
 
 // Reference twin: per unobserved voxel, search the disc for a foot voxel (slow; tests).

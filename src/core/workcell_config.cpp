@@ -78,6 +78,7 @@ void read_people(YamlValue v, PeopleConfig& p) {
   if (auto x = m.optional("track_gate_m")) p.track_gate_m = x->positive();
   if (auto x = m.optional("foot_height_m")) p.foot_height_m = x->positive();
   if (auto x = m.optional("max_reach_m")) p.max_reach_m = x->positive();
+  if (auto x = m.optional("max_body_path_m")) p.max_body_path_m = x->positive();
   m.finish();
 }
 

@@ -104,6 +104,10 @@ struct PeopleConfig {
   // space with observed-free floor all around it cannot hold a person (background/support.hpp).
   double foot_height_m = 0.3;
   double max_reach_m = 1.2;              // arm reach while leaning (ISO 13855 reach-over is <= 0.85 m + body)
+  // Longest path through a body from the foot layer to any of its points (foot to the
+  // fingertip of a raised arm of a tall person): unobserved space is possibly a person only
+  // where such a path through possibly-occupied space joins it to a possible foot.
+  double max_body_path_m = 2.5;
 };
 
 struct SafetyConfig {

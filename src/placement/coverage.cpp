@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <stdexcept>
 
+#include "background/support.hpp"
+
 namespace cellguard::placement {
 
 void count_at_least(std::span<const BitGrid* const> observed, std::span<BitGrid> ge) {
@@ -56,7 +58,10 @@ CoverageStats coverage_stats(const LayoutObservations& obs, std::span<const char
   std::vector<BitGrid> min_ge(kMaxRedundancy, domain);  // AND over samples of (ge | robots)
   std::vector<BitGrid> ge(kMaxRedundancy, BitGrid(g));
   BitGrid tmp(g);
-  double warning_m3_sum = 0.0, wua_sum = 0.0;
+  double warning_m3_sum = 0.0, wua_sum = 0.0, wpp_sum = 0.0;
+  std::optional<background::SupportFilter> support;
+  BitGrid possible(g), person_any(g);
+  if (obs.people) support.emplace(g, *obs.people), st.warning_person_possible_m3_max = 0.0;
   int64_t warning_ge[kMaxRedundancy + 1] = {0, 0, 0, 0};
   for (const PoseSample& p : obs.poses) {
     const std::vector<const BitGrid*> grids = enabled_grids(p, enabled);
@@ -78,6 +83,19 @@ CoverageStats coverage_stats(const LayoutObservations& obs, std::span<const char
     const double wua = double(zone.count_and(obs.accessible)) * st.voxel_m3;
     wua_sum += wua;
     st.warning_unobserved_accessible_m3_max = std::max(st.warning_unobserved_accessible_m3_max, wua);
+    if (support) {
+      // This sample's unobserved accessible space (not the robot) that a grounded person
+      // could reach: the runtime's possibly-a-person set for an empty cell.
+      possible.copy_from(domain);
+      possible.and_not(ge[0]);
+      possible.and_not(p.robots);
+      possible &= obs.accessible;
+      support->apply(possible, possible);
+      person_any |= possible;
+      const double wpp = double(zone.count_and(possible)) * st.voxel_m3;
+      wpp_sum += wpp;
+      st.warning_person_possible_m3_max = std::max(st.warning_person_possible_m3_max, wpp);
+    }
   }
   const int64_t domain_voxels = domain.count();
   st.domain_m3 = double(domain_voxels) * st.voxel_m3;
@@ -90,6 +108,10 @@ CoverageStats coverage_stats(const LayoutObservations& obs, std::span<const char
   const double n = double(obs.poses.size());
   st.warning_m3_mean = warning_m3_sum / n;
   st.warning_unobserved_accessible_m3_mean = wua_sum / n;
+  if (support) {
+    st.person_possible_m3 = double(person_any.count()) * st.voxel_m3;
+    st.warning_person_possible_m3_mean = wpp_sum / n;
+  }
   for (int k = 1; k <= kMaxRedundancy; ++k)
     st.warning_share_ge[k] = st.warning_voxels ? double(warning_ge[k]) / double(st.warning_voxels) : 0.0;
   st.warning_ge2_voxels = warning_ge[2];

@@ -9,12 +9,14 @@
 // the robot, but may stand where the arm occludes a sensor half of the time). All counting
 // runs on bit planes (count >= k as one BitGrid per k), word-parallel.
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "core/bit_grid.hpp"
 #include "core/grid.hpp"
+#include "core/workcell_config.hpp"
 
 namespace cellguard::placement {
 
@@ -33,6 +35,7 @@ struct LayoutObservations {
   BitGrid static_occupied;       // static scene surfaces (static_occupancy.hpp)
   BitGrid accessible;            // accessibility analysis with passable = !static_occupied
   std::vector<PoseSample> poses; // at least one
+  std::optional<PeopleConfig> people;  // set: also the possibly-a-person statistics
   int sensor_count() const { return poses.empty() ? 0 : int(poses.front().observed.size()); }
   const GridGeometry& grid() const { return static_occupied.geometry(); }
 };
@@ -51,6 +54,12 @@ struct CoverageStats {
   double warning_share_ge[kMaxRedundancy + 1] = {1, 0, 0, 0};
   double warning_unobserved_accessible_m3_mean = 0.0;
   double warning_unobserved_accessible_m3_max = 0.0;
+  // With LayoutObservations::people: the unobserved accessible space a person standing on
+  // the floor could reach (background::SupportFilter), worst over samples, overall and in
+  // the warning zones (mean / worst sample). -1: not computed.
+  double person_possible_m3 = -1.0;
+  double warning_person_possible_m3_mean = -1.0;
+  double warning_person_possible_m3_max = -1.0;
   int64_t warning_ge2_voxels = 0;  // the --suggest objective: sum over samples
   int64_t warning_voxels = 0;
 };

@@ -31,6 +31,7 @@ LayoutObservations evaluate_layout(const SceneAtSample& scene_at, const StaticAn
   LayoutObservations obs;
   obs.static_occupied = statics.static_occupied;
   obs.accessible = statics.accessible;
+  obs.people = options.people;
   obs.poses.resize(samples.size());
   SampledDepth depth;
   for (size_t p = 0; p < samples.size(); ++p) {

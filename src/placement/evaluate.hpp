@@ -1,4 +1,5 @@
 #pragma once
+#include <optional>
 // Evaluating a sensor layout: static scene voxels, accessibility, and per robot pose sample
 // what every sensor observes with the robots posed there.
 #include <functional>
@@ -27,6 +28,10 @@ struct EvaluateOptions {
   // neighbouring rays stay within half a voxel of each other everywhere in the grid
   // (stride_for_spacing), so no voxel slips between rays. 1 = every pixel.
   int pixel_stride = 0;
+  // The grounded-person rule of the runtime (background/support.hpp): with it, the report
+  // also says how much unobserved accessible space a person standing on the floor could
+  // reach, which is what the runtime must treat as possibly occupied.
+  std::optional<PeopleConfig> people;
 };
 
 int pixel_stride_for(const SensorView& sensor, const GridGeometry& grid, const EvaluateOptions& options);

@@ -46,6 +46,12 @@ std::string summary_markdown(const PlacementReport& r) {
     out += fmt::format("| warning zones seen by ≥ {} | {} |\n", k, pct(s.warning_share_ge[k]));
   out += fmt::format("| warning zones unobserved and accessible (mean / worst sample) | {:.4f} / {:.4f} m³ |\n",
                      s.warning_unobserved_accessible_m3_mean, s.warning_unobserved_accessible_m3_max);
+  if (s.person_possible_m3 >= 0) {
+    out += fmt::format("| possibly a person (unobserved accessible, within reach of a possible foot; any sample) | "
+                       "{:.3f} m³ |\n", s.person_possible_m3);
+    out += fmt::format("| warning zones possibly a person (mean / worst sample) | {:.4f} / {:.4f} m³ |\n",
+                       s.warning_person_possible_m3_mean, s.warning_person_possible_m3_max);
+  }
   out += fmt::format("| worst height (most unobserved accessible volume) | {:.3f} m |\n\n", worst_height_m(r));
   out += "Single-fault view (the layout with one sensor failed):\n\n";
   out += "| failed sensor | seen by ≥ 1 | ≥ 2 | unobserved accessible | warning ≥ 1 | warning ≥ 2 | seen only by it |\n";
@@ -69,6 +75,11 @@ void stats_rows(std::ostream& os, const std::string& prefix, const CoverageStats
     os << prefix << "warning_share_ge" << k << "," << s.warning_share_ge[k] << "\n";
   os << prefix << "warning_unobserved_accessible_m3_mean," << s.warning_unobserved_accessible_m3_mean << "\n";
   os << prefix << "warning_unobserved_accessible_m3_max," << s.warning_unobserved_accessible_m3_max << "\n";
+  if (s.person_possible_m3 >= 0) {
+    os << prefix << "person_possible_m3," << s.person_possible_m3 << "\n";
+    os << prefix << "warning_person_possible_m3_mean," << s.warning_person_possible_m3_mean << "\n";
+    os << prefix << "warning_person_possible_m3_max," << s.warning_person_possible_m3_max << "\n";
+  }
 }
 
 }  // namespace

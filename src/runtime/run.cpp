@@ -109,6 +109,7 @@ RunResult run_safety(const Pipeline& pipeline, FrameSource& source, sim::Simulat
     if (options.recorder) options.recorder->write_cycle(in);
 
     cycle.step(in, report);
+    if (options.cycle_hook) options.cycle_hook(cycle, report);
 
     // Closed loop: the command takes effect after the processing latency.
     if (sink)

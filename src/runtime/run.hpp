@@ -40,6 +40,8 @@ struct RunOptions {
   // Test hooks: change a cycle's input before it is processed / inject stage failures.
   std::function<void(CycleInput&)> input_hook;
   StageHook stage_hook;
+  // Called after every cycle with the cycle's state (diagnostics, tests).
+  std::function<void(const SafetyCycle&, const CycleReport&)> cycle_hook;
   io::RecordingWriter* recorder = nullptr;  // record every cycle's input (cellguard record)
   bool quantize_mm = true;     // simulator frames are 16-bit mm like a real driver's (lossless recording)
 };
