@@ -1,5 +1,8 @@
 #include "core/bit_grid.hpp"
 
+#include <cmath>
+#include <stdexcept>
+
 #include <algorithm>
 #include <cassert>
 
@@ -73,6 +76,29 @@ int64_t BitGrid::count_and(const BitGrid& o) const {
   int64_t n = 0;
   for (size_t i = 0; i < words_.size(); ++i) n += std::popcount(words_[i] & o.words_[i]);
   return n;
+}
+
+void refine_or(const BitGrid& coarse, int factor, BitGrid& fine) {
+  const GridGeometry& c = coarse.geometry();
+  const GridGeometry& f = fine.geometry();
+  if (factor < 1 || c.origin_m() != f.origin_m() ||
+      std::abs(c.voxel_size_m() - factor * f.voxel_size_m()) > 1e-9 * c.voxel_size_m())
+    throw std::invalid_argument("refine_or: the coarse grid is not the fine grid coarsened by the factor");
+  coarse.for_each_set([&](int x, int y, int z) {
+    for (int dz = 0; dz < factor; ++dz) {
+      const int zz = z * factor + dz;
+      if (zz >= f.nz()) break;
+      for (int dy = 0; dy < factor; ++dy) {
+        const int yy = y * factor + dy;
+        if (yy >= f.ny()) break;
+        for (int dx = 0; dx < factor; ++dx) {
+          const int xx = x * factor + dx;
+          if (xx >= f.nx()) break;
+          fine.set(xx, yy, zz);
+        }
+      }
+    }
+  });
 }
 
 }  // namespace cellguard

@@ -83,4 +83,10 @@ class BitGrid {
   std::vector<uint64_t> words_;
 };
 
+// fine |= every voxel of `fine` whose centre lies in a set voxel of `coarse`. The grids share
+// their origin and coarse's voxel is `factor` times fine's (checked; throws
+// std::invalid_argument otherwise). Conservative refinement: a coarse voxel's volume is
+// exactly covered by its factor^3 fine voxels. No allocation.
+void refine_or(const BitGrid& coarse, int factor, BitGrid& fine);
+
 }  // namespace cellguard

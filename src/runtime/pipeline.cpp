@@ -4,15 +4,21 @@
 
 #include <chrono>
 
+#include <tbb/parallel_invoke.h>
+
 #include "robot/danger_zone.hpp"
 #include "robot/occupancy.hpp"
 #include "background/robot_occupancy.hpp"
 
 namespace cellguard::runtime {
 
-Pipeline::Pipeline(WorkcellConfig cfg) : cfg_(std::move(cfg)), grid_(cfg_.grid()) {
+Pipeline::Pipeline(WorkcellConfig cfg)
+    : cfg_(std::move(cfg)),
+      grid_(cfg_.grid()),
+      warning_grid_(grid_.origin_m(), grid_.bounds().max_m, kWarningCoarsening * grid_.voxel_size_m()) {
   robots_.reserve(cfg_.robots.size());
   for (const auto& rc : cfg_.robots) robots_.push_back(RobotModel::load(rc, grid_));
+  for (const auto& rc : cfg_.robots) warning_robots_.push_back(RobotModel::load(rc, warning_grid_));
   fusion_ = std::make_unique<fusion::FusionModel>(cfg_);
 }
 
@@ -86,10 +92,9 @@ SafetyCycle::SafetyCycle(const Pipeline& pipeline, std::optional<background::Bac
       checker_(pipeline.config()),
       decisions_(std::make_unique<safety::DecisionMaker>(robot_ids(pipeline.config()), pipeline.config().safety)) {
   if (!background_) learner_ = std::make_unique<background::BackgroundLearner>(cfg_);
-  for (const auto& model : p_.robots()) {
-    robot_.push_back(RobotBuffers{RobotData(model), BitGrid(p_.grid()), BitGrid(p_.grid()), BitGrid(p_.grid()),
-                                  false, {}});
-  }
+  for (size_t r = 0; r < p_.robots().size(); ++r)
+    robot_.push_back(RobotBuffers{RobotData(p_.robots()[r]), RobotData(p_.warning_robots()[r]), BitGrid(p_.grid()),
+                                  BitGrid(p_.grid()), BitGrid(p_.grid()), BitGrid(p_.warning_grid()), false, {}});
   zones_.resize(robot_.size());
   checks_.resize(robot_.size());
   frames_.assign(cfg_.sensors.size(), nullptr);
@@ -179,10 +184,19 @@ void SafetyCycle::stage_robots(const CycleInput& in) {
       continue;
     }
     const auto& s = in.robots[r];
-    posed_occupancy(model, s.q, b.data, b.posed);
-    cellguard::danger_zone(model, cfg_.timing, s.q, s.qd, b.data, b.danger);
-    cellguard::warning_zone(model, cfg_.timing, s.q, s.qd, b.data, b.warning);
-    const StoppingDistance sd = stopping_distance(model, cfg_.timing, s.q, s.qd, b.data);
+    // The two sweeps are independent (own scratch each): run them side by side.
+    StoppingDistance sd;
+    tbb::parallel_invoke(
+        [&] {
+          posed_occupancy(model, s.q, b.data, b.posed);
+          cellguard::danger_zone(model, cfg_.timing, s.q, s.qd, b.data, b.danger);
+          sd = stopping_distance(model, cfg_.timing, s.q, s.qd, b.data);
+        },
+        [&] {
+          cellguard::warning_zone(p_.warning_robots()[r], cfg_.timing, s.q, s.qd, b.warning_data, b.warning_coarse);
+          b.warning.clear();
+          refine_or(b.warning_coarse, Pipeline::kWarningCoarsening, b.warning);
+        });
     b.motion.speed_m_s = sd.fastest_point_speed_m_s;
     b.motion.stop_distance_m = sd.stopping_distance_m;
     b.motion.position_uncertainty_m = model.model_cell_m();

@@ -36,12 +36,18 @@ class Pipeline {
   const WorkcellConfig& config() const { return cfg_; }
   const GridGeometry& grid() const { return grid_; }
   const std::vector<RobotModel>& robots() const { return robots_; }
+  // The same robots on a grid of twice the voxel size: the warning zone (a SLOW decision
+  // with its own extra horizon) is swept there, 8x cheaper, and refined back to the grid
+  // (a conservative over-approximation of up to about one coarse voxel).
+  const std::vector<RobotModel>& warning_robots() const { return warning_robots_; }
+  const GridGeometry& warning_grid() const { return warning_grid_; }
+  static constexpr int kWarningCoarsening = 2;
   const fusion::FusionModel& fusion() const { return *fusion_; }
 
  private:
   WorkcellConfig cfg_;
-  GridGeometry grid_;
-  std::vector<RobotModel> robots_;
+  GridGeometry grid_, warning_grid_;
+  std::vector<RobotModel> robots_, warning_robots_;
   std::unique_ptr<fusion::FusionModel> fusion_;
 };
 
@@ -79,7 +85,8 @@ class SafetyCycle {
  private:
   struct RobotBuffers {
     RobotData data;
-    BitGrid posed, danger, warning;
+    RobotData warning_data;  // the warning zone is swept in parallel with the danger zone
+    BitGrid posed, danger, warning, warning_coarse;
     bool valid = false;
     safety::RobotMotionTerms motion;
   };

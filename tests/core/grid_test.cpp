@@ -152,3 +152,25 @@ TEST(Grid, DenseStorageInMemoryOrder) {
   EXPECT_EQ(&grid.at(1, 0, 0) - &grid.at(0, 0, 0), 1);
   EXPECT_EQ(&grid.at(0, 1, 0) - &grid.at(0, 0, 0), g.nx());
 }
+
+TEST(RefineOr, EveryFineVoxelInsideASetCoarseVoxelIsSet) {
+  const GridGeometry fine_g(Vec3d(-1.0, -0.5, 0.0), Vec3d(1.05, 0.5, 0.95), 0.05);  // 41 x 20 x 19
+  const GridGeometry coarse_g(fine_g.origin_m(), fine_g.bounds().max_m, 0.10);
+  std::mt19937 rng(3);
+  BitGrid coarse(coarse_g), fine(fine_g);
+  std::bernoulli_distribution on(0.2);
+  for (int z = 0; z < coarse_g.nz(); ++z)
+    for (int y = 0; y < coarse_g.ny(); ++y)
+      for (int x = 0; x < coarse_g.nx(); ++x)
+        if (on(rng)) coarse.set(x, y, z);
+  fine.set(0, 0, 0);  // OR: what was set stays set
+  refine_or(coarse, 2, fine);
+  for (int z = 0; z < fine_g.nz(); ++z)
+    for (int y = 0; y < fine_g.ny(); ++y)
+      for (int x = 0; x < fine_g.nx(); ++x) {
+        const Vec3i c = coarse_g.voxel_of(fine_g.center_of(Vec3i(x, y, z)));
+        const bool expect = coarse.test(c) || (x == 0 && y == 0 && z == 0);
+        ASSERT_EQ(fine.test(x, y, z), expect) << x << " " << y << " " << z;
+      }
+  EXPECT_THROW(refine_or(coarse, 3, fine), std::invalid_argument);
+}

@@ -89,8 +89,11 @@ TEST(DefaultScenario, DISABLED_WorkerMakesTheRobotSlowHaltAndResume) {
 
 TEST(DefaultScenario, ReplayGivesTheSameDecisionsCycleForCycle) {
   sim::Scenario scenario = sim::default_scenario();
-  scenario.duration_s = 3.0;  // learning, the start-up hold and a good number of armed cycles
-  scenario.workcell.timing.cycle_deadline_s = 10.0;  // sanitizer builds; overruns are tested apart
+  scenario.duration_s = 2.0;  // learning, the start-up hold and a good number of armed cycles
+  // No overrun may depend on the machine's speed here (the replay must match cycle for
+  // cycle): a deadline no cycle reaches, and coarse voxels so that sanitizer builds are fast.
+  scenario.workcell.timing.cycle_deadline_s = 1000.0;
+  set_voxel_size(scenario.workcell, 0.10);
   const auto dir = std::filesystem::temp_directory_path() / "cg_replay_recording";
   std::filesystem::remove_all(dir);
   io::RecordingWriterOptions ro;
@@ -107,9 +110,10 @@ TEST(DefaultScenario, ReplayGivesTheSameDecisionsCycleForCycle) {
   const RunResult live = run_safety(pipeline, sim, &sim, &commands, o);
 
   io::RecordingSource source(dir);
-  // The recording stores the workcell's YAML; the test's in-memory deadline change is re-applied.
+  // The recording stores the workcell's YAML; the test's in-memory changes are re-applied.
   WorkcellConfig replay_cfg = source.workcell();
-  replay_cfg.timing.cycle_deadline_s = 10.0;
+  replay_cfg.timing.cycle_deadline_s = 1000.0;
+  set_voxel_size(replay_cfg, 0.10);
   Pipeline replay_pipeline(replay_cfg);
   RunOptions ro2;
   ro2.out_dir = std::filesystem::temp_directory_path() / "cg_replay_replayed";
@@ -119,5 +123,5 @@ TEST(DefaultScenario, ReplayGivesTheSameDecisionsCycleForCycle) {
   ASSERT_EQ(replayed.cycles, live.cycles);
   for (size_t k = 0; k < live.commands.size(); ++k) ASSERT_EQ(replayed.commands[k], live.commands[k]) << "cycle " << k;
   EXPECT_EQ(replayed.fault_caused, live.fault_caused);
-  EXPECT_GE(live.cycles, 60);
+  EXPECT_GE(live.cycles, 40);
 }

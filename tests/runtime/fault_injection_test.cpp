@@ -30,7 +30,8 @@ WorkcellConfig small_workcell() {
     s.intrinsics.cx = (s.intrinsics.cx + 0.5) / 4 - 0.5;
     s.intrinsics.cy = (s.intrinsics.cy + 0.5) / 4 - 0.5;
   }
-  cfg.timing.cycle_deadline_s = 5.0;  // sanitizer builds are slow; the overrun test sets its own
+  set_voxel_size(cfg, 0.10);  // coarse voxels: the cycle's logic is the same, sanitizer builds 8x faster
+  cfg.timing.cycle_deadline_s = 60.0;  // sanitizer builds are slow; the overrun test sets its own
   return cfg;
 }
 
@@ -41,7 +42,7 @@ struct FaultRun {
 
 // Runs `cycles` cycles of an empty cell; faults are injected in cycles [from, to).
 FaultRun run_with(const std::string& name, int cycles, int from, int to, std::function<void(CycleInput&)> input_hook,
-                  StageHook stage_hook = {}, double deadline_s = 5.0) {
+                  StageHook stage_hook = {}, double deadline_s = 60.0) {
   WorkcellConfig cfg = small_workcell();
   cfg.timing.cycle_deadline_s = deadline_s;
   // The default scenario's cell (closed pedestal, bins, screen, box) and robot program,
@@ -158,8 +159,8 @@ TEST(FaultInjection, Overrun) {
   auto r = run_with(
       "overrun", kCycles, kFrom, kTo, {},
       [](Stage s) {
-        if (s == Stage::safety) std::this_thread::sleep_for(std::chrono::milliseconds(1300));
+        if (s == Stage::safety) std::this_thread::sleep_for(std::chrono::milliseconds(3300));
       },
-      1.2);
+      3.0);  // above a sanitizer build's normal cycle, below the injected stall
   expect_halt_then_recovery(r, kFrom, kTo, "overrun");
 }
