@@ -112,6 +112,10 @@ void read_fusion(YamlValue v, FusionConfig& f) {
   if (auto x = m.optional("integrator"))
     f.integrator = x->one_of({"projective", "raycast"}) == "projective" ? Integrator::projective : Integrator::raycast;
   if (auto x = m.optional("mixed_pixel_filter")) f.mixed_pixel_filter = x->boolean();
+  if (auto x = m.optional("free_min_return_share")) {
+    f.free_min_return_share = x->number();
+    if (!(f.free_min_return_share > 0.0 && f.free_min_return_share <= 1.0)) x->fail_expected("a number in (0, 1]");
+  }
   m.finish();
   if (f.occupied_threshold > f.clamp_max * 4)
     (occ ? *occ : m.value()).fail(fmt::format("expected occupied_threshold reachable by fused evidence, got {}", f.occupied_threshold));

@@ -127,6 +127,13 @@ struct FusionConfig {
   double free_threshold = -0.3;      // fused log-odds <= this: free (between: unknown)
   double band_min_m = 0.0;           // hit band half-width never below max(this, voxel/2)
   Integrator integrator = Integrator::projective;
+  // Projective rule: a voxel is free only if every pixel of its footprint that has a return
+  // sees past it, and at least this share of the footprint's pixels (and at least one) has a
+  // return. 1 = every pixel must have a return (no-return pixels veto freeing); lower values
+  // let sparse sensors (stereo holes on texture-less surfaces) free space the way ray
+  // casting does, while a footprint without any return, such as the inside of an all-black
+  // person, is never freed.
+  double free_min_return_share = 1.0;
   bool mixed_pixel_filter = true;
 };
 

@@ -16,6 +16,10 @@ FusionBuffers::FusionBuffers(const FusionModel& m) : sensors(size_t(m.sensor_cou
     b.depth_m = Image<float>(s.width, s.height);
     b.free_limit.assign(size_t(s.pyramid.cells), 0.0f);
     b.occ_limit.assign(size_t(s.pyramid.cells), 0.0f);
+    if (m.config().free_min_return_share < 1.0) {
+      b.free_limit_returns.assign(size_t(s.pyramid.cells), 0.0f);
+      b.returns_sat.assign(size_t(s.width + 1) * size_t(s.height + 1), 0);
+    }
     b.evidence = Grid<int8_t>(m.grid(), 0);
     b.block_state.assign(size_t(m.block_count()), uint8_t(BlockState::unknown));
   }
@@ -25,7 +29,8 @@ int64_t FusionBuffers::memory_bytes() const {
   int64_t bytes = 0;
   for (const auto& b : sensors)
     bytes += (b.filtered_m.size() + b.depth_m.size()) * int64_t(sizeof(float)) +
-             int64_t(b.free_limit.size() + b.occ_limit.size()) * int64_t(sizeof(float)) +
+             int64_t(b.free_limit.size() + b.occ_limit.size() + b.free_limit_returns.size()) * int64_t(sizeof(float)) +
+             int64_t(b.returns_sat.size()) * int64_t(sizeof(int32_t)) +
              b.evidence.size() + int64_t(b.block_state.size());
   return bytes;
 }

@@ -38,6 +38,10 @@ struct SensorBuffers {
   Image<float> depth_m;           // what was integrated: rectified, 0 = no valid return
   std::vector<float> free_limit;  // pyramid of min(d - band) (0 for no return)
   std::vector<float> occ_limit;   // pyramid of max(d + band) (0 for no return)
+  // free_min_return_share < 1 only: pyramid of min(d - band) (+inf for no return) and the
+  // summed-area table of pixels with a return ((W + 1) x (H + 1), exact window counts).
+  std::vector<float> free_limit_returns;
+  std::vector<int32_t> returns_sat;
   Grid<int8_t> evidence;          // per-sensor evidence grid, evidence units (1/32 log-odds)
   std::vector<uint8_t> block_state;  // BlockState per block of `evidence`
   SensorInput input = SensorInput::missing;

@@ -1,6 +1,7 @@
 // Per-sensor, per-cycle image preparation: the projective integrator's footprint tests
 // and the splatting of hits read only the results written here.
 #include <algorithm>
+#include <limits>
 
 #include "fusion/internal/depth_pyramid.hpp"
 #include "fusion/internal/integrators.hpp"
@@ -40,6 +41,25 @@ void preprocess(const SensorFusionModel& s, const DepthFrame& frame, SensorBuffe
   buf.valid_pixels = valid;
   build_pyramid(s.pyramid, free0, [](float a, float b) { return std::min(a, b); });
   build_pyramid(s.pyramid, occ0, [](float a, float b) { return std::max(a, b); });
+  if (!buf.returns_sat.empty()) {
+    // The share rule: no-return pixels do not veto (+inf), and exact return counts.
+    float* fr = buf.free_limit_returns.data();
+    for (int64_t i = 0; i < n; ++i) fr[i] = depth[i] > 0.0f ? free0[i] : std::numeric_limits<float>::infinity();
+    build_pyramid(s.pyramid, fr, [](float a, float b) { return std::min(a, b); });
+    const int W = s.width;
+    int32_t* sat = buf.returns_sat.data();
+    std::fill(sat, sat + (W + 1), 0);
+    for (int j = 0; j < s.height; ++j) {
+      int32_t row = 0;
+      int32_t* cur = sat + int64_t(j + 1) * (W + 1);
+      const int32_t* up = cur - (W + 1);
+      cur[0] = 0;
+      for (int i = 0; i < W; ++i) {
+        row += depth[int64_t(j) * W + i] > 0.0f;
+        cur[i + 1] = up[i + 1] + row;
+      }
+    }
+  }
 }
 
 }  // namespace cellguard::fusion::internal

@@ -33,6 +33,11 @@ struct Kernel {
   int W, H;
   Vec3f voxel_half;
   PyramidView free_pyr, occ_pyr;
+  // The share rule (free_min_return_share < 1): no-return pixels do not veto freeing.
+  bool share_rule = false;
+  float min_share = 1.0f;
+  PyramidView free_returns_pyr;
+  const int32_t* returns_sat = nullptr;
   Vec3f c000;         // camera-frame centre of voxel (0,0,0)
   Vec3f ex, ey, ez;   // camera-frame step per voxel along world x, y, z
 };
@@ -47,6 +52,12 @@ Kernel make_kernel(const FusionModel& m, int sensor, const SensorBuffers& buf) {
   k.voxel_half = s.voxel_half_extent;
   k.free_pyr = {&s.pyramid, buf.free_limit.data()};
   k.occ_pyr = {&s.pyramid, buf.occ_limit.data()};
+  if (!buf.returns_sat.empty()) {
+    k.share_rule = true;
+    k.min_share = float(m.config().free_min_return_share);
+    k.free_returns_pyr = {&s.pyramid, buf.free_limit_returns.data()};
+    k.returns_sat = buf.returns_sat.data();
+  }
   const GridGeometry& g = m.grid();
   const float vs = float(g.voxel_size_m());
   k.c000 = k.R * (g.origin_m().cast<float>() + Vec3f::Constant(0.5f * vs)) + k.t;
@@ -81,12 +92,25 @@ inline bool inside_image(const Kernel& k, const Window& w) {
   return w.i0 >= 0.0f && w.i1 < float(k.W) && w.j0 >= 0.0f && w.j1 < float(k.H);
 }
 
+// Pixels with a return in [i0, i1] x [j0, j1] (inclusive, inside the image), exactly.
+inline int returns_in(const Kernel& k, int i0, int i1, int j0, int j1) {
+  const int64_t W1 = k.W + 1;
+  const int32_t* s = k.returns_sat;
+  return s[(j1 + 1) * W1 + i1 + 1] - s[int64_t(j0) * W1 + i1 + 1] - s[(j1 + 1) * W1 + i0] + s[int64_t(j0) * W1 + i0];
+}
+
 // The per-voxel rule (the simple twin of the block shortcuts).
 inline bool voxel_free(const Kernel& k, const Vec3f& c) {
   Window w;
   if (!window_of(k, c, k.voxel_half, w) || !inside_image(k, w)) return false;
-  const float limit = k.free_pyr.min(int(w.i0), int(w.i1), int(w.j0), int(w.j1));
-  return c.z() + k.voxel_half.z() < limit;
+  const int i0 = int(w.i0), i1 = int(w.i1), j0 = int(w.j0), j1 = int(w.j1);
+  if (!k.share_rule) return c.z() + k.voxel_half.z() < k.free_pyr.min(i0, i1, j0, j1);
+  // Every return in the footprint (read over a superset: conservative) sees past the voxel,
+  // and enough of the footprint's own pixels (counted exactly) have a return.
+  if (!(c.z() + k.voxel_half.z() < k.free_returns_pyr.min(i0, i1, j0, j1))) return false;
+  const int pixels = (i1 - i0 + 1) * (j1 - j0 + 1);
+  const int returns = returns_in(k, i0, i1, j0, j1);
+  return returns >= 1 && float(returns) >= k.min_share * float(pixels);
 }
 
 enum class BlockClass { unknown, free, mixed };
