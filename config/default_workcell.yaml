@@ -43,6 +43,9 @@ fusion:
   free_threshold: -0.3
   integrator: projective
   mixed_pixel_filter: true
+  # Stereo holes (texture-less surfaces) say nothing: a voxel is free when every pixel of its
+  # footprint that has a return sees past it and at least a quarter of them have one.
+  free_min_return_share: 0.25
 
 background:
   learn_frames: 10

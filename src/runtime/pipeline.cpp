@@ -249,6 +249,10 @@ void SafetyCycle::stage_safety() {
 void SafetyCycle::decide(const CycleInput& in, CycleReport& out) {
   out.robots.resize(robot_.size());
   out.components = int(components_.size());
+  const double voxels = double(p_.grid().voxel_count());
+  out.free_share = double(free_.count()) / voxels;
+  out.unknown_share = double(unknown_.count()) / voxels;
+  out.possibly_person_voxels = out.learning ? 0 : foreground_.unobserved.count();
   if (out.learning) {
     for (auto& r : out.robots) {
       r = RobotReport{};

@@ -1,5 +1,6 @@
 #pragma once
 // What one cycle produced, in the terms the sinks (console, events, CSV, summary) need.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,12 @@ struct CycleReport {
   int sensors_used = 0;
   StageTimes latency_ms{};
   bool learning = false;             // background still being learned (robots held)
+  // How much of the monitored volume the fused grid calls free / unknown, and how many
+  // voxels of unobserved space a person could occupy (after accessibility and the
+  // grounded-person rule): what keeps robots held when nobody is there.
+  double free_share = 0.0;
+  double unknown_share = 0.0;
+  int64_t possibly_person_voxels = 0;
 };
 
 }  // namespace cellguard::runtime

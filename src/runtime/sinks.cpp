@@ -92,7 +92,7 @@ CycleCsv::CycleCsv(const WorkcellConfig& cfg, const std::filesystem::path& file)
   out_ << "cycle,time_s,learning,components,sensors_used,faults";
   for (const auto& r : cfg.robots) out_ << "," << r.id << "_state," << r.id << "_separation_m";
   for (int s = 0; s < kStageCount; ++s) out_ << "," << to_string(Stage(s)) << "_ms";
-  out_ << "\n";
+  out_ << ",free_share,unknown_share,possibly_person_voxels\n";
 }
 
 void CycleCsv::add(const CycleReport& r) {
@@ -102,7 +102,7 @@ void CycleCsv::add(const CycleReport& r) {
     out_ << "," << to_string(rr.command) << ","
          << (rr.min_separation_m >= 0 ? fmt::format("{:.3f}", rr.min_separation_m) : std::string());
   for (double ms : r.latency_ms) out_ << fmt::format(",{:.3f}", ms);
-  out_ << "\n";
+  out_ << fmt::format(",{:.4f},{:.4f},{}\n", r.free_share, r.unknown_share, r.possibly_person_voxels);
 }
 
 Console::Console(const WorkcellConfig& cfg, bool quiet) : cfg_(cfg), quiet_(quiet), tty_(isatty(STDOUT_FILENO)) {}

@@ -5,6 +5,9 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cmath>
+
 #include "core/config_error.hpp"
 
 namespace cellguard::runtime {
@@ -27,7 +30,13 @@ void SummaryBuilder::add(const CycleReport& r, const std::vector<RobotTruth>* tr
   const double dt = cfg_.timing.sensor_period_s;
   duration_s_ = r.time_s;
   if (!r.faults.empty()) ++fault_cycles_;
-  if (!r.learning) latency_.add(r.latency_ms);
+  if (!r.learning) {
+    latency_.add(r.latency_ms);
+    ++armed_cycles_;
+    free_share_sum_ += r.free_share;
+    unknown_share_sum_ += r.unknown_share;
+    possibly_person_sum_ += double(r.possibly_person_voxels);
+  }
   for (size_t i = 0; i < totals_.size() && i < r.robots.size(); ++i) {
     RobotTotals& t = totals_[i];
     const Command c = r.robots[i].command;
@@ -117,9 +126,15 @@ std::string SummaryBuilder::json() const {
     lat[std::string(to_string(Stage(s)))] = {{"p50", p.p50_ms}, {"p99", p.p99_ms}, {"max", p.max_ms}};
   }
   json faults = {{"events", fault_events_}, {"cycles_with_faults", fault_cycles_}, {"by_kind", faults_by_kind_}};
+  const double n = std::max(armed_cycles_, 1);
+  json fused = {{"armed_cycles", armed_cycles_},
+                {"mean_free_share", free_share_sum_ / n},
+                {"mean_unknown_share", unknown_share_sum_ / n},
+                {"mean_possibly_person_m3", possibly_person_sum_ / n * std::pow(cfg_.voxel_size_m, 3)}};
   json s = {{"scenario", scenario_},   {"workcell", cfg_.name}, {"cycles", cycles_},
             {"duration_s", duration_s_}, {"voxel_size_m", cfg_.voxel_size_m}, {"robots", robots},
-            {"ground_truth", gt},      {"faults", faults},     {"latency_ms", lat}};
+            {"ground_truth", gt},      {"faults", faults},     {"latency_ms", lat},
+            {"fused_grid", fused}};
   return s.dump(2);
 }
 
