@@ -1,8 +1,8 @@
 # The paper's testbed volume and robot with wide-angle sensors mounted higher: the same four
 # corners, but on 2.5 m posts (above the 2 m monitored volume), each aimed at a floor point
 # 0.42 m from the centre towards its own corner, with 100 x 80 deg time-of-flight cameras
-# (176 x 144 px) and 110 x 70 deg stereo cameras (512 x 320 px), the fields of view of
-# current wide-angle devices. Every corner's floor is then seen by a neighbouring sensor:
+# (176 x 144 px) and 110 x 70 deg active stereo cameras (512 x 320 px, infrared dot projector
+# effective to about 4 m), like current wide-angle devices. Every corner's floor is then seen by a neighbouring sensor:
 # `cellguard placement examples/wide_fov/scenario.yaml` reports 86.6 % of the free volume
 # seen by >= 1 sensor (paper layout: 44.9 %). See docs/placement.md.
 # Units are in the key names. `cellguard config dump` prints this file.
@@ -29,8 +29,10 @@ people:
   measurement_uncertainty_m: 0.05   # Z_d of ISO/TS 15066
   track_gate_m: 0.8
   foot_height_m: 0.3           # people stand on the floor ...
+  floor_clearance_m: 0.1       # ... above the floor's own hit band
   max_reach_m: 1.2             # ... and reach at most this far from their feet
   max_body_path_m: 2.5         # foot to fingertip through the body (raised arm)
+  min_leg_diameter_m: 0.08     # every leg or shoe below foot_height_m is at least this thick
 
 safety:
   slow_speed_factor: 0.3
@@ -84,7 +86,7 @@ sensors:
     frame_rate_hz: 30
     phase_s: 0.005
     range_m: {min: 0.5, max: 6.0}
-    stereo: {baseline_m: 0.22, disparity_sigma_px: 0.15, exposure_s: 0.002, min_texture: 0.08}
+    stereo: {baseline_m: 0.22, disparity_sigma_px: 0.15, exposure_s: 0.002, min_texture: 0.08, projector_range_m: 4.0}
   - id: stereo_se
     modality: stereo
     resolution: {width_px: 512, height_px: 320}
@@ -93,7 +95,7 @@ sensors:
     frame_rate_hz: 30
     phase_s: 0.016
     range_m: {min: 0.5, max: 6.0}
-    stereo: {baseline_m: 0.22, disparity_sigma_px: 0.15, exposure_s: 0.002, min_texture: 0.08}
+    stereo: {baseline_m: 0.22, disparity_sigma_px: 0.15, exposure_s: 0.002, min_texture: 0.08, projector_range_m: 4.0}
 
 robots:
   - id: ur10e

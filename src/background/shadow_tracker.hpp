@@ -8,6 +8,7 @@
 // keeps the set P_t of voxels that may hold (part of) a person:
 //
 //   P_0 = accessible unknown ∪ observed foreground          (first cycle: trust nothing)
+//   P_0 = ∅                      (right after background learning, which needs an empty cell)
 //   P_t = ( cube(P_{t-1} ∪ access-face layers, k_t) ∪ observed foreground_t )
 //         ∧ ¬free_t ∧ ¬background ∧ ¬robot_mask_t,            k_t = ceil(v_max dt / voxel)
 //   unobserved foreground_t = P_t ∧ unknown_t
@@ -56,6 +57,16 @@ class ShadowTracker {
   // Forget the history: the next update starts again from "every accessible unknown
   // voxel is possibly a person" (after a fault, a gap in the data, or at start-up).
   void reset() { initialized_ = false; }
+  // The cell is known to be empty now (the background was just learned, and learning
+  // requires an empty cell): P starts empty, and only the access faces (and whatever is
+  // observed) feed it from the next update on. Space the robot shaded during learning, which
+  // was never seen, is therefore not possibly a person unless P can reach it through space
+  // that is not seen free. Without this, a robot held from start-up never sees its own shadow
+  // and stays held.
+  void assume_empty_cell() {
+    possible_.clear();
+    initialized_ = true;
+  }
   bool initialized() const { return initialized_; }
 
   // One cycle. dt_s: time since the previous update; a non-finite or negative dt resets.

@@ -20,14 +20,54 @@ int reach_vox(double reach_m, double voxel_m) { return int(std::floor(reach_m / 
 // 26-connected steps apart (each step advances the Chebyshev distance by at most one voxel).
 int body_steps(double path_m, double voxel_m) { return int(std::floor(path_m / voxel_m)) + 1; }
 
-// The foot layers [first, end): the voxels below foot_height_m, without the lowest layer when
-// there are two or more. That layer holds the floor's own surface, whose evidence is mixed
-// (rays graze it, hits land in it) and so is often unknown everywhere; the layer above it
-// holds every standing person's shoes and legs (and a lying person's body) all the same.
-std::pair<int, int> foot_range(double foot_height_m, const GridGeometry& g) {
-  const int end = std::clamp(int(std::ceil(foot_height_m / g.voxel_size_m())), 1, g.nz());
-  return {end >= 2 ? 1 : 0, end};
+// The foot layers [first, end): the layers between floor_clearance_m and foot_height_m (at
+// least one). The layers just above the floor hold the floor's own hit band (range noise at
+// 5 m spreads floor hits several centimetres up), whose evidence is mixed and so often
+// unknown everywhere. The layers above them hold every standing person's legs, and a lying
+// person's body, all the same.
+std::pair<int, int> foot_range(const PeopleConfig& people, const GridGeometry& g) {
+  const double s = g.voxel_size_m();
+  const int end = std::clamp(int(std::ceil(people.foot_height_m / s - 1e-9)), 1, g.nz());
+  const int first = std::clamp(int(std::ceil(people.floor_clearance_m / s - 1e-9)), 0, end - 1);
+  return {first, end};
 }
+
+// A disc of diameter >= sqrt(2) voxels contains a grid corner wherever it lies (every point
+// is within sqrt(2)/2 voxels of one), so it overlaps the 2 x 2 voxels around that corner.
+bool legs_rule_applies(double min_leg_diameter_m, double voxel_m) {
+  return min_leg_diameter_m >= std::sqrt(2.0) * voxel_m;
+}
+
+}  // namespace
+
+// Possible feet: possible voxels of the foot layers; with the legs rule only those in a
+// 2 x 2 block (in one layer) of possible voxels, since a leg's cross-section overlaps such
+// a block and none of the voxels it overlaps is known empty.
+void select_feet(const BitGrid& possible, int first, int end, bool legs_rule, BitGrid& feet) {
+  const GridGeometry& g = possible.geometry();
+  feet.clear();
+  for (int z = first; z < end; ++z) {
+    if (!legs_rule) {
+      for (int y = 0; y < g.ny(); ++y) {
+        const uint64_t* s = possible.row(y, z);
+        uint64_t* d = feet.row(y, z);
+        for (int w = 0; w < feet.words_per_row(); ++w) d[w] = s[w];
+      }
+      continue;
+    }
+    for (int y = 0; y + 1 < g.ny(); ++y)
+      for (int x = 0; x + 1 < g.nx(); ++x)
+        if (possible.test(x, y, z) && possible.test(x + 1, y, z) && possible.test(x, y + 1, z) &&
+            possible.test(x + 1, y + 1, z)) {
+          feet.set(x, y, z);
+          feet.set(x + 1, y, z);
+          feet.set(x, y + 1, z);
+          feet.set(x + 1, y + 1, z);
+        }
+  }
+}
+
+namespace {
 
 bool within(int dx, int dy, double reach_m, double voxel_m) {
   const double gx = std::max(std::abs(dx) - 1, 0) * voxel_m, gy = std::max(std::abs(dy) - 1, 0) * voxel_m;
@@ -40,10 +80,12 @@ SupportFilter::SupportFilter(const GridGeometry& geometry, const PeopleConfig& p
     : geometry_(geometry),
       foot_(size_t(geometry.nx()) * size_t(geometry.ny())),
       reach_(foot_.size()),
-      passable_(geometry), reached_(geometry), frontier_(geometry), next_(geometry), tmp_(geometry) {
+      passable_(geometry), reached_(geometry), frontier_(geometry), next_(geometry), tmp_(geometry),
+      feet_(geometry) {
   const double s = geometry.voxel_size_m();
+  legs_rule_ = legs_rule_applies(people.min_leg_diameter_m, s);
   steps_ = body_steps(people.max_body_path_m, s);
-  std::tie(first_foot_layer_, foot_layers_) = foot_range(people.foot_height_m, geometry);
+  std::tie(first_foot_layer_, foot_layers_) = foot_range(people, geometry);
   const int r = reach_vox(people.max_reach_m, s);
   for (int dy = -r; dy <= r; ++dy) {
     int half = -1;
@@ -55,11 +97,12 @@ SupportFilter::SupportFilter(const GridGeometry& geometry, const PeopleConfig& p
 
 void SupportFilter::apply(const BitGrid& possible_foot, BitGrid& unobserved) {
   const int nx = geometry_.nx(), ny = geometry_.ny(), nz = geometry_.nz();
+  select_feet(possible_foot, first_foot_layer_, foot_layers_, legs_rule_, feet_);
   std::fill(foot_.begin(), foot_.end(), 0);
   for (int z = first_foot_layer_; z < foot_layers_; ++z)
     for (int y = 0; y < ny; ++y) {
-      const uint64_t* row = possible_foot.row(y, z);
-      for (int w = 0; w < possible_foot.words_per_row(); ++w) {
+      const uint64_t* row = feet_.row(y, z);
+      for (int w = 0; w < feet_.words_per_row(); ++w) {
         uint64_t bits = row[w];
         while (bits) {
           const int x = w * 64 + std::countr_zero(bits);
@@ -92,13 +135,7 @@ void SupportFilter::apply(const BitGrid& possible_foot, BitGrid& unobserved) {
     }
   }
   // Grow from the possible feet through body voxels, one 26-step per round.
-  reached_.clear();
-  for (int z = first_foot_layer_; z < foot_layers_; ++z)
-    for (int y = 0; y < ny; ++y) {
-      const uint64_t* f = possible_foot.row(y, z);
-      uint64_t* r = reached_.row(y, z);
-      for (int w = 0; w < reached_.words_per_row(); ++w) r[w] = f[w];
-    }
+  reached_.copy_from(feet_);
   frontier_.copy_from(reached_);
   for (int k = 1; k < steps_ && frontier_.any(); ++k) {
     dilate_cube(frontier_, 1, tmp_, next_);
@@ -113,7 +150,24 @@ void SupportFilter::apply(const BitGrid& possible_foot, BitGrid& unobserved) {
 void support_filter_reference(const BitGrid& possible_foot, const PeopleConfig& people, BitGrid& unobserved) {
   const GridGeometry& g = unobserved.geometry();
   const double s = g.voxel_size_m();
-  const auto [first, layers] = foot_range(people.foot_height_m, g);
+  const auto [first, layers] = foot_range(people, g);
+  const bool legs = legs_rule_applies(people.min_leg_diameter_m, s);
+  // Feet, voxel by voxel: in some 2 x 2 block of possible voxels of its layer (legs rule).
+  auto is_foot = [&](int x, int y, int z) {
+    if (z < first || z >= layers || !possible_foot.test(x, y, z)) return false;
+    if (!legs) return true;
+    for (int oy = -1; oy <= 0; ++oy)
+      for (int ox = -1; ox <= 0; ++ox) {
+        bool all = true;
+        for (int dy = 0; dy <= 1 && all; ++dy)
+          for (int dx = 0; dx <= 1 && all; ++dx) {
+            const int xx = x + ox + dx, yy = y + oy + dy;
+            all = g.contains(xx, yy, z) && possible_foot.test(xx, yy, z);
+          }
+        if (all) return true;
+      }
+    return false;
+  };
   const int r = reach_vox(people.max_reach_m, s);
   const int steps = body_steps(people.max_body_path_m, s);
   // A column is within reach when some foot-layer possible foot is (search its disc).
@@ -122,7 +176,7 @@ void support_filter_reference(const BitGrid& possible_foot, const PeopleConfig& 
       for (int dx = -r; dx <= r; ++dx) {
         if (!within(dx, dy, people.max_reach_m, s) || !g.contains(x + dx, y + dy, 0)) continue;
         for (int fz = first; fz < layers; ++fz)
-          if (possible_foot.test(x + dx, y + dy, fz)) return true;
+          if (is_foot(x + dx, y + dy, fz)) return true;
       }
     return false;
   };
@@ -136,7 +190,7 @@ void support_filter_reference(const BitGrid& possible_foot, const PeopleConfig& 
     return g.contains(v) && (possible_foot.test(v) || unobserved.test(v)) && in_reach(v.x(), v.y());
   };
   possible_foot.for_each_set([&](int x, int y, int z) {
-    if (z < first || z >= layers || !in_reach(x, y)) return;
+    if (!is_foot(x, y, z) || !in_reach(x, y)) return;
     dist[size_t(g.index(x, y, z))] = 1;
     queue.push_back(Vec3i(x, y, z));
   });

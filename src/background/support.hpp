@@ -12,15 +12,21 @@
 // reachable from such a foot through possibly-a-person voxels within that path length (a
 // person hidden behind a screen cannot put a hand 1 m beyond the screen's far side). The
 // path bound is counted in 26-connected steps (at most max_body_path_m / voxel + 1 of them),
-// which over-approximates every Euclidean path of that length. Why this is needed: corner sensors looking down can only prove space
+// which over-approximates every Euclidean path of that length.
+// Legs (people.min_leg_diameter_m): below foot_height_m every person has a leg or shoe whose
+// cross-section contains a disc of that diameter. When it is at least sqrt(2) voxels, such a
+// disc overlaps a 2 x 2 block of voxels of its layer wherever it lies, and none of them is
+// known empty; so a possible foot must lie in a 2 x 2 block of possible voxels. This drops
+// the one-voxel skins of unknown along the sides of stands and pedestals, which no leg fits. Why this is needed: corner sensors looking down can only prove space
 // free where their rays end on a surface in range; rays through the upper part of a cell end
 // far outside it (no return), so the upper volume stays unknown even when the floor below is
 // seen empty all around — and without this rule that unknown volume alone would halt every
 // robot whose zone reaches up into it.
 // Assumptions (documented in docs/background.md): nobody climbs on tables or machines or
-// hangs from the frame; feet leave the floor by less than foot_height_m minus one voxel
-// (jumps; the lowest voxel layer, which holds the floor's own surface, is not a foot layer
-// when there are two or more); the floor is the bottom face of the monitored volume.
+// hangs from the frame; some part of every person (legs, or a lying body) lies between
+// people.floor_clearance_m and foot_height_m above the floor (the layers below the clearance
+// hold the floor's own hit band and are not foot layers); the floor is the bottom face of
+// the monitored volume.
 #include <vector>
 
 #include "core/bit_grid.hpp"
@@ -52,8 +58,13 @@ class SupportFilter {
   std::vector<uint8_t> foot_;                   // nx * ny
   std::vector<uint8_t> reach_;                  // nx * ny
   int steps_ = 1;
-  BitGrid passable_, reached_, frontier_, next_, tmp_;
+  bool legs_rule_ = false;
+  BitGrid passable_, reached_, frontier_, next_, tmp_, feet_;
 };
+
+// The possible feet (exposed for tests): possible voxels of layers [first, end), with the legs
+// rule only those in a 2 x 2 block of possible voxels of their layer.
+void select_feet(const BitGrid& possible, int first, int end, bool legs_rule, BitGrid& feet);
 
 // Reference twin: per unobserved voxel, search the disc for a foot voxel (slow; tests).
 void support_filter_reference(const BitGrid& possible_foot, const PeopleConfig& people, BitGrid& unobserved);

@@ -77,8 +77,13 @@ void read_people(YamlValue v, PeopleConfig& p) {
   if (auto x = m.optional("measurement_uncertainty_m")) p.measurement_uncertainty_m = x->non_negative();
   if (auto x = m.optional("track_gate_m")) p.track_gate_m = x->positive();
   if (auto x = m.optional("foot_height_m")) p.foot_height_m = x->positive();
+  if (auto x = m.optional("floor_clearance_m")) p.floor_clearance_m = x->non_negative();
+  if (p.floor_clearance_m >= p.foot_height_m)
+    m.value().fail(fmt::format("expected floor_clearance_m ({}) below foot_height_m ({})", p.floor_clearance_m,
+                               p.foot_height_m));
   if (auto x = m.optional("max_reach_m")) p.max_reach_m = x->positive();
   if (auto x = m.optional("max_body_path_m")) p.max_body_path_m = x->positive();
+  if (auto x = m.optional("min_leg_diameter_m")) p.min_leg_diameter_m = x->non_negative();
   m.finish();
 }
 
@@ -184,6 +189,7 @@ SensorConfig read_sensor(YamlValue v) {
     if (auto x = r.optional("disparity_sigma_px")) s.stereo.disparity_sigma_px = x->positive();
     if (auto x = r.optional("exposure_s")) s.stereo.exposure_s = x->positive();
     if (auto x = r.optional("min_texture")) s.stereo.min_texture = x->number_in(0.0, 1.0);
+    if (auto x = r.optional("projector_range_m")) s.stereo.projector_range_m = x->non_negative();
     r.finish();
   }
   m.finish();

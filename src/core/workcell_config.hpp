@@ -41,6 +41,10 @@ struct StereoParams {
   double disparity_sigma_px = 0.15;
   double exposure_s = 0.002;
   double min_texture = 0.08;            // below this local contrast: no match
+  // Active stereo: an infrared dot projector beside the lenses adds its own texture. Its
+  // contrast falls with the square of the distance. An albedo-0.5 surface facing the sensor
+  // at this distance gets exactly min_texture; nearer or brighter surfaces get more. 0: passive.
+  double projector_range_m = 0.0;
 };
 
 struct SensorConfig {
@@ -103,11 +107,16 @@ struct PeopleConfig {
   // foot_height_m, and no part is farther than max_reach_m horizontally from it. Unobserved
   // space with observed-free floor all around it cannot hold a person (background/support.hpp).
   double foot_height_m = 0.3;
+  // Feet are looked for above this height: below it lies the floor's own hit band.
+  double floor_clearance_m = 0.1;
   double max_reach_m = 1.2;              // arm reach while leaning (ISO 13855 reach-over is <= 0.85 m + body)
   // Longest path through a body from the foot layer to any of its points (foot to the
   // fingertip of a raised arm of a tall person): unobserved space is possibly a person only
   // where such a path through possibly-occupied space joins it to a possible foot.
   double max_body_path_m = 2.5;
+  // Every leg or shoe below foot_height_m contains a disc of at least this diameter (an
+  // adult's ankle is about 7 cm across, a shoe 9-10 cm). Used when >= sqrt(2) voxels.
+  double min_leg_diameter_m = 0.08;
 };
 
 struct SafetyConfig {

@@ -312,8 +312,10 @@ std::string layout_yaml(std::span<const Candidate> layout) {
       out += fmt::format("    range: {{noise_sigma_at_1m_m: {}, noise_growth_per_m: {}, exposure_s: {}, min_ir_return: {}}}\n",
                          s.range.noise_sigma_at_1m_m, s.range.noise_growth_per_m, s.range.exposure_s, s.range.min_ir_return);
     else
-      out += fmt::format("    stereo: {{baseline_m: {}, disparity_sigma_px: {}, exposure_s: {}, min_texture: {}}}\n",
-                         s.stereo.baseline_m, s.stereo.disparity_sigma_px, s.stereo.exposure_s, s.stereo.min_texture);
+      out += fmt::format("    stereo: {{baseline_m: {}, disparity_sigma_px: {}, exposure_s: {}, min_texture: {}, "
+                         "projector_range_m: {}}}\n",
+                         s.stereo.baseline_m, s.stereo.disparity_sigma_px, s.stereo.exposure_s, s.stereo.min_texture,
+                         s.stereo.projector_range_m);
   }
   return out;
 }

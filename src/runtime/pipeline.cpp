@@ -220,6 +220,8 @@ void SafetyCycle::stage_background(const CycleInput& in, CycleReport& out) {
     if (learner_->frames() >= cfg_.background.learn_frames) {
       background_ = learner_->finish(learning_moving_, learning_fixed_);
       learner_.reset();
+      // Learning requires an empty cell: nobody can be hidden anywhere at this moment.
+      shadows_.assume_empty_cell();
     }
     return;
   }

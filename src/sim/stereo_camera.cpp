@@ -72,6 +72,14 @@ void StereoCamera::render(const Scene& scene, const Pose3d& T, uint64_t stream, 
           const double albedo = material_albedo(mat, hit.p_local_m, footprint);
           const double shade = 0.6 + 0.4 * std::max(0.0, hit.normal_world.dot(kLight));
           gray = float(albedo * shade);
+          if (sensor_.stereo.projector_range_m > 0) {
+            // Dots of 2 x 2 pixels, half of them lit (the projector sits at the lens, so the
+            // pattern is fixed in the image). A lit dot adds 2 * min_texture * (albedo / 0.5)
+            // * (R / d)^2 * cos: the pattern's standard deviation is half of that.
+            const bool lit = (mix64(uint64_t(u >> 1) * 0x9e3779b97f4a7c15ull ^ uint64_t(v >> 1)) & 1u) != 0;
+            const double r = sensor_.stereo.projector_range_m / std::max(double(hit.distance_m), 0.05);
+            if (lit) gray += float(2.0 * sensor_.stereo.min_texture * (albedo / 0.5) * r * r * cos_view);
+          }
           z = float(hit.distance_m * d_cam.z());
           if (mat.pattern == Pattern::stripes) period = float(fx * mat.texture_scale_m / std::max(double(z), 0.05));
           // The second camera must see the same point.

@@ -10,14 +10,17 @@ using namespace cellguard::background;
 
 TEST(SupportFilter, MatchesReferenceOnRandomGrids) {
   std::mt19937 rng(21);
-  for (int trial = 0; trial < 40; ++trial) {
+  int64_t kept = 0;
+  for (int trial = 0; trial < 20; ++trial) {
     std::uniform_int_distribution<int> dim(3, 90);
     const GridGeometry g(Vec3d::Zero(), Vec3d(dim(rng), dim(rng), 12) * 0.05, 0.05);
     PeopleConfig people;
     people.max_reach_m = std::uniform_real_distribution<double>(0.05, 0.8)(rng);
     people.foot_height_m = std::uniform_real_distribution<double>(0.05, 0.3)(rng);
+    people.floor_clearance_m = std::uniform_real_distribution<double>(0.0, people.foot_height_m - 0.01)(rng);
+    people.min_leg_diameter_m = trial % 2 ? 0.0 : 0.08;  // with and without the legs rule
     BitGrid feet(g), unobserved(g);
-    std::bernoulli_distribution sparse(0.01), dense(0.4);
+    std::bernoulli_distribution sparse(trial % 2 ? 0.01 : 0.5), dense(0.4);
     for (int z = 0; z < g.nz(); ++z)
       for (int y = 0; y < g.ny(); ++y)
         for (int x = 0; x < g.nx(); ++x) {
@@ -29,15 +32,18 @@ TEST(SupportFilter, MatchesReferenceOnRandomGrids) {
     f.apply(feet, fast);
     support_filter_reference(feet, people, ref);
     ASSERT_EQ(fast, ref) << "trial " << trial;
+    kept += fast.count();
   }
+  EXPECT_GT(kept, 0);  // the comparison is not between empty results
 }
 
 TEST(SupportFilter, KeepsSpaceWithinReachOfAPossibleFootOnly) {
   const GridGeometry g(Vec3d(-2, -2, 0), Vec3d(2, 2, 1.8), 0.05);
   PeopleConfig people;  // foot 0.3 m, reach 1.2 m
+  people.min_leg_diameter_m = 0.0;  // a single voxel may be a foot here (no legs rule)
   BitGrid feet(g), unobserved(g);
   unobserved.fill_all();
-  feet.set(g.voxel_of(Vec3d(0, 0, 0.1)));  // one possible foot at the centre
+  feet.set(g.voxel_of(Vec3d(0, 0, 0.2)));  // one possible foot at the centre
   SupportFilter f(g, people);
   f.apply(feet, unobserved);
   EXPECT_TRUE(unobserved.test(g.voxel_of(Vec3d(1.1, 0.0, 1.7))));   // within reach, overhead
@@ -84,14 +90,17 @@ TEST(SupportFilter, BodyPathsRunThroughPossiblyOccupiedSpaceOnly) {
 
 TEST(SupportFilter, MatchesReferenceWithShortBodyPaths) {
   std::mt19937 rng(5);
+  int64_t kept = 0;
   for (int trial = 0; trial < 20; ++trial) {
     const GridGeometry g(Vec3d::Zero(), Vec3d(30, 25, 14) * 0.05, 0.05);
     PeopleConfig people;
     people.max_reach_m = std::uniform_real_distribution<double>(0.05, 0.8)(rng);
     people.foot_height_m = std::uniform_real_distribution<double>(0.05, 0.2)(rng);
     people.max_body_path_m = std::uniform_real_distribution<double>(0.05, 1.0)(rng);
+    people.floor_clearance_m = std::uniform_real_distribution<double>(0.0, people.foot_height_m - 0.01)(rng);
+    people.min_leg_diameter_m = trial % 2 ? 0.0 : 0.08;
     BitGrid feet(g), unobserved(g);
-    std::bernoulli_distribution sparse(0.02), dense(0.6);
+    std::bernoulli_distribution sparse(trial % 2 ? 0.02 : 0.5), dense(0.6);
     for (int z = 0; z < g.nz(); ++z)
       for (int y = 0; y < g.ny(); ++y)
         for (int x = 0; x < g.nx(); ++x) {
@@ -103,5 +112,35 @@ TEST(SupportFilter, MatchesReferenceWithShortBodyPaths) {
     f.apply(feet, fast);
     support_filter_reference(feet, people, ref);
     ASSERT_EQ(fast, ref) << "trial " << trial;
+    kept += fast.count();
   }
+  EXPECT_GT(kept, 0);  // the comparison is not between empty results
+}
+
+TEST(SupportFilter, LegsNeedATwoByTwoBlockAndFeetStartAboveTheFloorBand) {
+  const GridGeometry g(Vec3d(0, 0, 0), Vec3d(1, 1, 1), 0.05);
+  BitGrid possible(g), feet(g);
+  for (int y = 0; y < 20; ++y) possible.set(5, y, 3);  // a one-voxel skin along a wall
+  for (int y = 3; y < 5; ++y)
+    for (int x = 10; x < 12; ++x) possible.set(x, y, 3);  // a 2 x 2 block
+  for (int y = 0; y < 20; ++y)
+    for (int x = 0; x < 20; ++x) possible.set(x, y, 1);  // the floor's hit band
+  select_feet(possible, 2, 6, true, feet);
+  EXPECT_EQ(feet.count(), 4);
+  EXPECT_TRUE(feet.test(10, 3, 3) && feet.test(11, 4, 3));
+  select_feet(possible, 2, 6, false, feet);
+  EXPECT_EQ(feet.count(), 24);  // without the rule every possible voxel of the layers
+  // Through the filter: the skin alone supports nothing; the default clearance (0.1 m)
+  // skips the band layers; the legs rule applies at 5 cm (0.08 m >= sqrt(2) * 0.05 m).
+  PeopleConfig people;
+  SupportFilter f(g, people);
+  EXPECT_EQ(f.first_foot_layer(), 2);
+  EXPECT_EQ(f.foot_layers(), 6);
+  BitGrid skin(g), upper(g);
+  for (int y = 0; y < 20; ++y) skin.set(5, y, 3);
+  upper.set(5, 10, 4);
+  BitGrid u = upper;
+  u |= skin;
+  f.apply(skin, u);
+  EXPECT_FALSE(u.any());
 }

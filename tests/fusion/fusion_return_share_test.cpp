@@ -70,8 +70,9 @@ TEST(ReturnShare, SparseReturnsFreeTheSpaceInFrontOfThemButNeverAShadowWithoutRe
       // With half the pixels missing, the strict rule frees little; a share well below the
       // valid share frees most of what ray casting frees.
       EXPECT_GT(free_count(proj, s.cell.fusion), 3 * free_count(strict, s.cell.fusion)) << "share " << share;
-      if (share <= 0.25)
+      if (share <= 0.25) {
         EXPECT_GT(double(free_count(proj, s.cell.fusion)), 0.5 * double(free_count(ray, s.cell.fusion))) << share;
+      }
     }
   }
 }

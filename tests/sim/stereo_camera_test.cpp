@@ -108,6 +108,28 @@ TEST(StereoCamera, TextureTestIsLocalContrastOfThePattern) {
   EXPECT_LT(valid("black_fabric"), 0.02);
 }
 
+// Active stereo: the dot projector gives a texture-less wall depth up to about its range
+// (contrast falls as 1 / d^2), and nothing changes without it. A black surface stays
+// undetected: the dots do not show on it either.
+TEST(StereoCamera, ProjectorTexturesPlainSurfacesUpToItsRange) {
+  Artifacts art = no_artifacts();
+  art.stereo_texture = true;
+  DepthFrame f;
+  const auto valid = [&](const std::string& material, double distance_m, double projector_m) {
+    Scenario sc = stereo_wall(distance_m, art, material, 0.5);
+    for (auto& sensor : sc.workcell.sensors) sensor.stereo.projector_range_m = projector_m;
+    Simulator sim(std::move(sc));
+    sim.render_frame(0, 0.0, 0, f);
+    int64_t n = 0;
+    for (int64_t i = 0; i < f.depth_m.size(); ++i) n += f.depth_m[i] > 0;
+    return double(n) / double(f.depth_m.size());
+  };
+  EXPECT_LT(valid("white_paint", 2.0, 0.0), 0.02);  // passive: no texture, no depth
+  EXPECT_GT(valid("white_paint", 2.0, 4.0), 0.9);   // albedo 0.85 at 2 m: 6.8x min_texture
+  EXPECT_LT(valid("white_paint", 5.8, 4.0), 0.1);   // at 5.8 m (in range) the dots are too faint
+  EXPECT_LT(valid("black_fabric", 2.0, 4.0), 0.1);
+}
+
 TEST(StereoCamera, PointsSeenByOneCameraOnlyHaveNoDepth) {
   // A post in front of a textured wall. The second camera sits baseline_m to the right, so
   // in the reference image the wall strip just left of the post, and the image's left border,
