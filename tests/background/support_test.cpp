@@ -8,19 +8,27 @@
 using namespace cellguard;
 using namespace cellguard::background;
 
-TEST(SupportFilter, MatchesReferenceOnRandomGrids) {
-  std::mt19937 rng(21);
+namespace {
+
+// Random possible-feet and unobserved grids; the fast kernel must equal its twin. Odd trials
+// without the legs rule and with sparse feet, even trials with it and dense feet. Returns
+// the voxels kept over all trials (so that no comparison is between empty results).
+int64_t compare_on_random_grids(uint32_t seed, int trials, double max_foot_height_m, double unobserved_share,
+                                bool random_dims, bool random_body_path) {
+  std::mt19937 rng(seed);
   int64_t kept = 0;
-  for (int trial = 0; trial < 20; ++trial) {
+  for (int trial = 0; trial < trials; ++trial) {
     std::uniform_int_distribution<int> dim(3, 90);
-    const GridGeometry g(Vec3d::Zero(), Vec3d(dim(rng), dim(rng), 12) * 0.05, 0.05);
+    const Vec3d size = random_dims ? Vec3d(dim(rng), dim(rng), 12) : Vec3d(30, 25, 14);
+    const GridGeometry g(Vec3d::Zero(), size * 0.05, 0.05);
     PeopleConfig people;
     people.max_reach_m = std::uniform_real_distribution<double>(0.05, 0.8)(rng);
-    people.foot_height_m = std::uniform_real_distribution<double>(0.05, 0.3)(rng);
+    people.foot_height_m = std::uniform_real_distribution<double>(0.05, max_foot_height_m)(rng);
+    if (random_body_path) people.max_body_path_m = std::uniform_real_distribution<double>(0.05, 1.0)(rng);
     people.floor_clearance_m = std::uniform_real_distribution<double>(0.0, people.foot_height_m - 0.01)(rng);
-    people.min_leg_diameter_m = trial % 2 ? 0.0 : 0.08;  // with and without the legs rule
+    people.min_leg_diameter_m = trial % 2 ? 0.0 : 0.08;
     BitGrid feet(g), unobserved(g);
-    std::bernoulli_distribution sparse(trial % 2 ? 0.01 : 0.5), dense(0.4);
+    std::bernoulli_distribution sparse(trial % 2 ? 0.02 : 0.5), dense(unobserved_share);
     for (int z = 0; z < g.nz(); ++z)
       for (int y = 0; y < g.ny(); ++y)
         for (int x = 0; x < g.nx(); ++x) {
@@ -31,10 +39,16 @@ TEST(SupportFilter, MatchesReferenceOnRandomGrids) {
     SupportFilter f(g, people);
     f.apply(feet, fast);
     support_filter_reference(feet, people, ref);
-    ASSERT_EQ(fast, ref) << "trial " << trial;
+    EXPECT_EQ(fast, ref) << "seed " << seed << " trial " << trial;
     kept += fast.count();
   }
-  EXPECT_GT(kept, 0);  // the comparison is not between empty results
+  return kept;
+}
+
+}  // namespace
+
+TEST(SupportFilter, MatchesReferenceOnRandomGrids) {
+  EXPECT_GT(compare_on_random_grids(21, 20, 0.3, 0.4, true, false), 0);
 }
 
 TEST(SupportFilter, KeepsSpaceWithinReachOfAPossibleFootOnly) {
@@ -89,32 +103,7 @@ TEST(SupportFilter, BodyPathsRunThroughPossiblyOccupiedSpaceOnly) {
 }
 
 TEST(SupportFilter, MatchesReferenceWithShortBodyPaths) {
-  std::mt19937 rng(5);
-  int64_t kept = 0;
-  for (int trial = 0; trial < 20; ++trial) {
-    const GridGeometry g(Vec3d::Zero(), Vec3d(30, 25, 14) * 0.05, 0.05);
-    PeopleConfig people;
-    people.max_reach_m = std::uniform_real_distribution<double>(0.05, 0.8)(rng);
-    people.foot_height_m = std::uniform_real_distribution<double>(0.05, 0.2)(rng);
-    people.max_body_path_m = std::uniform_real_distribution<double>(0.05, 1.0)(rng);
-    people.floor_clearance_m = std::uniform_real_distribution<double>(0.0, people.foot_height_m - 0.01)(rng);
-    people.min_leg_diameter_m = trial % 2 ? 0.0 : 0.08;
-    BitGrid feet(g), unobserved(g);
-    std::bernoulli_distribution sparse(trial % 2 ? 0.02 : 0.5), dense(0.6);
-    for (int z = 0; z < g.nz(); ++z)
-      for (int y = 0; y < g.ny(); ++y)
-        for (int x = 0; x < g.nx(); ++x) {
-          if (sparse(rng)) feet.set(x, y, z);
-          if (dense(rng)) unobserved.set(x, y, z);
-        }
-    BitGrid fast = unobserved, ref = unobserved;
-    SupportFilter f(g, people);
-    f.apply(feet, fast);
-    support_filter_reference(feet, people, ref);
-    ASSERT_EQ(fast, ref) << "trial " << trial;
-    kept += fast.count();
-  }
-  EXPECT_GT(kept, 0);  // the comparison is not between empty results
+  EXPECT_GT(compare_on_random_grids(5, 20, 0.2, 0.6, false, true), 0);
 }
 
 TEST(SupportFilter, LegsNeedATwoByTwoBlockAndFeetStartAboveTheFloorBand) {
