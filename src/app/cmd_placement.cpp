@@ -57,6 +57,7 @@ int run_placement(const PlacementArgs& args) {
   placement::EvaluateOptions eval;
   eval.pixel_stride = args.pixel_stride;
   eval.people = scenario.workcell.people;
+  eval.access_faces = scenario.workcell.access_faces;
   const auto t1 = std::chrono::steady_clock::now();
   const placement::PlacementReport report = placement::report_for(world, {}, eval);
   const double t_report = seconds_since(t1);

@@ -5,6 +5,7 @@
 #include <deque>
 #include <tuple>
 
+#include "background/accessibility.hpp"
 #include "background/dilation.hpp"
 
 namespace cellguard::background {
@@ -36,6 +37,21 @@ std::pair<int, int> foot_range(const PeopleConfig& people, const GridGeometry& g
 // is within sqrt(2)/2 voxels of one), so it overlaps the 2 x 2 voxels around that corner.
 bool legs_rule_applies(double min_leg_diameter_m, double voxel_m) {
   return min_leg_diameter_m >= std::sqrt(2.0) * voxel_m;
+}
+
+// People may stand just outside the volume beyond an access face: every column on such a
+// side face holds a possible foot for the reach disc (the foot is farther than the column, so
+// this is conservative), and with z_max (people above the volume) every column does.
+void mark_outside_feet(std::span<const AccessFace> faces, int nx, int ny, std::vector<uint8_t>& foot) {
+  std::fill(foot.begin(), foot.end(), 0);
+  for (AccessFace f : faces)
+    for (int y = 0; y < ny; ++y)
+      for (int x = 0; x < nx; ++x) {
+        const bool on = f == AccessFace::z_max || (f == AccessFace::x_min && x == 0) ||
+                        (f == AccessFace::x_max && x == nx - 1) || (f == AccessFace::y_min && y == 0) ||
+                        (f == AccessFace::y_max && y == ny - 1);
+        if (on) foot[size_t(y) * nx + x] = 1;
+      }
 }
 
 }  // namespace
@@ -76,12 +92,16 @@ bool within(int dx, int dy, double reach_m, double voxel_m) {
 
 }  // namespace
 
-SupportFilter::SupportFilter(const GridGeometry& geometry, const PeopleConfig& people)
+SupportFilter::SupportFilter(const GridGeometry& geometry, const PeopleConfig& people,
+                             std::span<const AccessFace> access_faces)
     : geometry_(geometry),
       foot_(size_t(geometry.nx()) * size_t(geometry.ny())),
       reach_(foot_.size()),
+      faces_(access_faces.begin(), access_faces.end()),
       passable_(geometry), reached_(geometry), frontier_(geometry), next_(geometry), tmp_(geometry),
-      feet_(geometry) {
+      feet_(geometry),
+      face_layers_(geometry) {
+  mark_face_layers(faces_, face_layers_);
   const double s = geometry.voxel_size_m();
   legs_rule_ = legs_rule_applies(people.min_leg_diameter_m, s);
   steps_ = body_steps(people.max_body_path_m, s);
@@ -98,7 +118,7 @@ SupportFilter::SupportFilter(const GridGeometry& geometry, const PeopleConfig& p
 void SupportFilter::apply(const BitGrid& possible_foot, BitGrid& unobserved) {
   const int nx = geometry_.nx(), ny = geometry_.ny(), nz = geometry_.nz();
   select_feet(possible_foot, first_foot_layer_, foot_layers_, legs_rule_, feet_);
-  std::fill(foot_.begin(), foot_.end(), 0);
+  mark_outside_feet(faces_, nx, ny, foot_);
   for (int z = first_foot_layer_; z < foot_layers_; ++z)
     for (int y = 0; y < ny; ++y) {
       const uint64_t* row = feet_.row(y, z);
@@ -134,8 +154,11 @@ void SupportFilter::apply(const BitGrid& possible_foot, BitGrid& unobserved) {
       for (int z = 0; z < nz; ++z) passable_.row(y, z)[w] &= keep;
     }
   }
-  // Grow from the possible feet through body voxels, one 26-step per round.
-  reached_.copy_from(feet_);
+  // Grow from the possible feet, and from wherever an arm of someone outside can come in
+  // (the access-face layers), through body voxels, one 26-step per round.
+  reached_.copy_from(face_layers_);
+  reached_ &= passable_;
+  reached_ |= feet_;
   frontier_.copy_from(reached_);
   for (int k = 1; k < steps_ && frontier_.any(); ++k) {
     dilate_cube(frontier_, 1, tmp_, next_);
@@ -147,7 +170,8 @@ void SupportFilter::apply(const BitGrid& possible_foot, BitGrid& unobserved) {
   unobserved &= reached_;
 }
 
-void support_filter_reference(const BitGrid& possible_foot, const PeopleConfig& people, BitGrid& unobserved) {
+void support_filter_reference(const BitGrid& possible_foot, const PeopleConfig& people,
+                              std::span<const AccessFace> access_faces, BitGrid& unobserved) {
   const GridGeometry& g = unobserved.geometry();
   const double s = g.voxel_size_m();
   const auto [first, layers] = foot_range(people, g);
@@ -170,11 +194,17 @@ void support_filter_reference(const BitGrid& possible_foot, const PeopleConfig& 
   };
   const int r = reach_vox(people.max_reach_m, s);
   const int steps = body_steps(people.max_body_path_m, s);
-  // A column is within reach when some foot-layer possible foot is (search its disc).
+  std::vector<uint8_t> outside(size_t(g.nx()) * size_t(g.ny()));
+  mark_outside_feet(access_faces, g.nx(), g.ny(), outside);
+  BitGrid faces(g);
+  mark_face_layers(access_faces, faces);
+  // A column is within reach when some foot-layer possible foot is (search its disc), or a
+  // column where someone just outside may stand.
   auto in_reach = [&](int x, int y) {
     for (int dy = -r; dy <= r; ++dy)
       for (int dx = -r; dx <= r; ++dx) {
         if (!within(dx, dy, people.max_reach_m, s) || !g.contains(x + dx, y + dy, 0)) continue;
+        if (outside[size_t(y + dy) * g.nx() + size_t(x + dx)]) return true;
         for (int fz = first; fz < layers; ++fz)
           if (is_foot(x + dx, y + dy, fz)) return true;
       }
@@ -191,6 +221,11 @@ void support_filter_reference(const BitGrid& possible_foot, const PeopleConfig& 
   };
   possible_foot.for_each_set([&](int x, int y, int z) {
     if (!is_foot(x, y, z) || !in_reach(x, y)) return;
+    dist[size_t(g.index(x, y, z))] = 1;
+    queue.push_back(Vec3i(x, y, z));
+  });
+  faces.for_each_set([&](int x, int y, int z) {  // an arm from outside comes in here
+    if (!passable(Vec3i(x, y, z)) || dist[size_t(g.index(x, y, z))] >= 0) return;
     dist[size_t(g.index(x, y, z))] = 1;
     queue.push_back(Vec3i(x, y, z));
   });

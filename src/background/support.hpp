@@ -13,6 +13,9 @@
 // person hidden behind a screen cannot put a hand 1 m beyond the screen's far side). The
 // path bound is counted in 26-connected steps (at most max_body_path_m / voxel + 1 of them),
 // which over-approximates every Euclidean path of that length.
+// Access faces: people may stand just outside the volume, beyond an access face, with their
+// feet outside the grid. Every column on such a face counts as a foot for the reach disc, and
+// the face layers (any height) are where their arms come in: body paths also start there.
 // Legs (people.min_leg_diameter_m): below foot_height_m every person has a leg or shoe whose
 // cross-section contains a disc of that diameter. When it is at least sqrt(2) voxels, such a
 // disc overlaps a 2 x 2 block of voxels of its layer wherever it lies, and none of them is
@@ -27,6 +30,7 @@
 // people.floor_clearance_m and foot_height_m above the floor (the layers below the clearance
 // hold the floor's own hit band and are not foot layers); the floor is the bottom face of
 // the monitored volume.
+#include <span>
 #include <vector>
 
 #include "core/bit_grid.hpp"
@@ -37,7 +41,8 @@ namespace cellguard::background {
 class SupportFilter {
  public:
   SupportFilter() = default;
-  SupportFilter(const GridGeometry& geometry, const PeopleConfig& people);
+  // access_faces: the workcell's; someone standing just outside such a face may reach in.
+  SupportFilter(const GridGeometry& geometry, const PeopleConfig& people, std::span<const AccessFace> access_faces);
 
   // unobserved &= reachable-from-a-possible-foot. possible_foot: voxels that may hold part of
   // a person (observed foreground or unobserved foreground); the body paths run through
@@ -59,7 +64,8 @@ class SupportFilter {
   std::vector<uint8_t> reach_;                  // nx * ny
   int steps_ = 1;
   bool legs_rule_ = false;
-  BitGrid passable_, reached_, frontier_, next_, tmp_, feet_;
+  std::vector<AccessFace> faces_;
+  BitGrid passable_, reached_, frontier_, next_, tmp_, feet_, face_layers_;
 };
 
 // The possible feet (exposed for tests): possible voxels of layers [first, end), with the legs
@@ -67,6 +73,7 @@ class SupportFilter {
 void select_feet(const BitGrid& possible, int first, int end, bool legs_rule, BitGrid& feet);
 
 // Reference twin: per unobserved voxel, search the disc for a foot voxel (slow; tests).
-void support_filter_reference(const BitGrid& possible_foot, const PeopleConfig& people, BitGrid& unobserved);
+void support_filter_reference(const BitGrid& possible_foot, const PeopleConfig& people,
+                              std::span<const AccessFace> access_faces, BitGrid& unobserved);
 
 }  // namespace cellguard::background

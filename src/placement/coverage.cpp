@@ -61,7 +61,7 @@ CoverageStats coverage_stats(const LayoutObservations& obs, std::span<const char
   double warning_m3_sum = 0.0, wua_sum = 0.0, wpp_sum = 0.0;
   std::optional<background::SupportFilter> support;
   BitGrid possible(g), person_any(g);
-  if (obs.people) support.emplace(g, *obs.people), st.warning_person_possible_m3_max = 0.0;
+  if (obs.people) support.emplace(g, *obs.people, obs.access_faces), st.warning_person_possible_m3_max = 0.0;
   int64_t warning_ge[kMaxRedundancy + 1] = {0, 0, 0, 0};
   for (const PoseSample& p : obs.poses) {
     const std::vector<const BitGrid*> grids = enabled_grids(p, enabled);

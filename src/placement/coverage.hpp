@@ -36,6 +36,7 @@ struct LayoutObservations {
   BitGrid accessible;            // accessibility analysis with passable = !static_occupied
   std::vector<PoseSample> poses; // at least one
   std::optional<PeopleConfig> people;  // set: also the possibly-a-person statistics
+  std::vector<AccessFace> access_faces;
   int sensor_count() const { return poses.empty() ? 0 : int(poses.front().observed.size()); }
   const GridGeometry& grid() const { return static_occupied.geometry(); }
 };

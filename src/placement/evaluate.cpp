@@ -32,6 +32,7 @@ LayoutObservations evaluate_layout(const SceneAtSample& scene_at, const StaticAn
   obs.static_occupied = statics.static_occupied;
   obs.accessible = statics.accessible;
   obs.people = options.people;
+  obs.access_faces = options.access_faces;
   obs.poses.resize(samples.size());
   SampledDepth depth;
   for (size_t p = 0; p < samples.size(); ++p) {

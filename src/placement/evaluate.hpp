@@ -32,6 +32,7 @@ struct EvaluateOptions {
   // also says how much unobserved accessible space a person standing on the floor could
   // reach, which is what the runtime must treat as possibly occupied.
   std::optional<PeopleConfig> people;
+  std::vector<AccessFace> access_faces;  // with people: where someone outside may reach in
 };
 
 int pixel_stride_for(const SensorView& sensor, const GridGeometry& grid, const EvaluateOptions& options);

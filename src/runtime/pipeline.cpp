@@ -85,7 +85,7 @@ SafetyCycle::SafetyCycle(const Pipeline& pipeline, std::optional<background::Bac
       removal_mask_(pipeline.grid()),
       removal_(pipeline.config()),
       shadows_(pipeline.config()),
-      support_(pipeline.grid(), pipeline.config().people),
+      support_(pipeline.grid(), pipeline.config().people, pipeline.config().access_faces),
       possible_feet_(pipeline.grid()),
       foreground_(pipeline.grid()),
       tracker_(pipeline.config().people.track_gate_m),

@@ -36,9 +36,9 @@ int64_t compare_on_random_grids(uint32_t seed, int trials, double max_foot_heigh
           if (dense(rng)) unobserved.set(x, y, z);
         }
     BitGrid fast = unobserved, ref = unobserved;
-    SupportFilter f(g, people);
+    SupportFilter f(g, people, {});
     f.apply(feet, fast);
-    support_filter_reference(feet, people, ref);
+    support_filter_reference(feet, people, {}, ref);
     EXPECT_EQ(fast, ref) << "seed " << seed << " trial " << trial;
     kept += fast.count();
   }
@@ -58,7 +58,7 @@ TEST(SupportFilter, KeepsSpaceWithinReachOfAPossibleFootOnly) {
   BitGrid feet(g), unobserved(g);
   unobserved.fill_all();
   feet.set(g.voxel_of(Vec3d(0, 0, 0.2)));  // one possible foot at the centre
-  SupportFilter f(g, people);
+  SupportFilter f(g, people, {});
   f.apply(feet, unobserved);
   EXPECT_TRUE(unobserved.test(g.voxel_of(Vec3d(1.1, 0.0, 1.7))));   // within reach, overhead
   EXPECT_TRUE(unobserved.test(g.voxel_of(Vec3d(0.8, 0.8, 1.0))));
@@ -89,9 +89,9 @@ TEST(SupportFilter, BodyPathsRunThroughPossiblyOccupiedSpaceOnly) {
       }
   possible.copy_from(unobserved);
   BitGrid fast = unobserved, ref = unobserved;
-  SupportFilter f(g, people);
+  SupportFilter f(g, people, {});
   f.apply(possible, fast);
-  support_filter_reference(possible, people, ref);
+  support_filter_reference(possible, people, {}, ref);
   EXPECT_EQ(fast, ref);
   EXPECT_TRUE(fast.test(g.voxel_of(Vec3d(-1.5, 0.0, 1.0))));   // inside the booth
   EXPECT_TRUE(fast.test(g.voxel_of(Vec3d(-0.85, 0.0, 1.85))));  // just over the wall
@@ -122,7 +122,7 @@ TEST(SupportFilter, LegsNeedATwoByTwoBlockAndFeetStartAboveTheFloorBand) {
   // Through the filter: the skin alone supports nothing; the default clearance (0.1 m)
   // skips the band layers; the legs rule applies at 5 cm (0.08 m >= sqrt(2) * 0.05 m).
   PeopleConfig people;
-  SupportFilter f(g, people);
+  SupportFilter f(g, people, {});
   EXPECT_EQ(f.first_foot_layer(), 2);
   EXPECT_EQ(f.foot_layers(), 6);
   BitGrid skin(g), upper(g);
@@ -132,4 +132,27 @@ TEST(SupportFilter, LegsNeedATwoByTwoBlockAndFeetStartAboveTheFloorBand) {
   u |= skin;
   f.apply(skin, u);
   EXPECT_FALSE(u.any());
+}
+
+TEST(SupportFilter, SomeoneJustOutsideAnAccessFaceCanReachIn) {
+  // Nobody inside and no possible foot anywhere, but people may stand beyond x_min: the
+  // unobserved space within reach of that face stays possible (arms come in through it);
+  // farther in, or with no access face, it does not. Fast kernel and twin agree.
+  const GridGeometry g(Vec3d(0, 0, 0), Vec3d(3, 1, 2), 0.05);
+  PeopleConfig people;  // reach 1.2 m
+  BitGrid none(g), upper(g);
+  for (int z = 30; z < g.nz(); ++z)
+    for (int y = 0; y < g.ny(); ++y)
+      for (int x = 0; x < g.nx(); ++x) upper.set(x, y, z);  // unobserved above 1.5 m
+  const std::vector<AccessFace> faces{AccessFace::x_min};
+  BitGrid fast = upper, ref = upper;
+  SupportFilter f(g, people, faces);
+  f.apply(none, fast);
+  support_filter_reference(none, people, faces, ref);
+  EXPECT_EQ(fast, ref);
+  EXPECT_TRUE(fast.test(g.voxel_of(Vec3d(1.0, 0.5, 1.8))));
+  EXPECT_FALSE(fast.test(g.voxel_of(Vec3d(1.6, 0.5, 1.8))));
+  BitGrid closed = upper;
+  SupportFilter(g, people, {}).apply(none, closed);
+  EXPECT_FALSE(closed.any());
 }
