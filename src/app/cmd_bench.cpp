@@ -8,6 +8,7 @@
 #include <iostream>
 
 #include "../../bench/fusion_harness.hpp"
+#include "app/bench_cycle.hpp"
 #include "app/commands.hpp"
 
 namespace cellguard::app {
@@ -85,6 +86,16 @@ void register_bench(CLI::App& app, CommandResult& result) {
   fusion->add_option("--octomap-reps", args->octomap_reps, "timed OctoMap cycles (median)")->check(CLI::Range(1, 1000));
   fusion->add_flag("!--no-raycast", args->raycast, "skip timing the ray-cast reference integrator");
   fusion->callback([&result, args] { result.action = [args] { return run_fusion_bench(*args); }; });
+
+  auto cargs = std::make_shared<CycleBenchArgs>();
+  auto* cycle = cmd->add_subcommand(
+      "cycle", "The whole safety cycle per stage (p50 / p99 / max) on pre-rendered simulator frames");
+  cycle->add_option("scenario", cargs->scenario, "scenario YAML (default: the embedded scenario)");
+  cycle->add_option("--voxel-size", cargs->voxel_sizes_m, "voxel sizes in metres (default 0.05 0.02)")
+      ->check(CLI::PositiveNumber);
+  cycle->add_option("--cycles", cargs->cycles, "timed cycles after background learning")->check(CLI::Range(1, 10000));
+  cycle->add_flag("--json", cargs->json, "print one JSON object");
+  cycle->callback([&result, cargs] { result.action = [cargs] { return run_cycle_bench(*cargs); }; });
 }
 
 }  // namespace cellguard::app

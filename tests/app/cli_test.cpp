@@ -66,3 +66,13 @@ TEST(Cli, ConfigDumpAndVersionExitZero) {
   EXPECT_EQ(run({"config", "dump"}), 0);
   EXPECT_EQ(run({"--version"}), 0);
 }
+
+// The whole-cycle benchmark runs end to end on a few coarse cycles and reports every stage.
+TEST(Cli, BenchCyclePrintsEveryStage) {
+  testing::internal::CaptureStdout();
+  EXPECT_EQ(run({"bench", "cycle", "--voxel-size", "0.1", "--cycles", "3", "--json"}), 0);
+  const std::string out = testing::internal::GetCapturedStdout();
+  for (const char* key : {"\"stage\": \"cycle\"", "\"cycles\": 3", "\"fusion\"", "\"robots\"", "\"total\"", "p99_ms"})
+    EXPECT_NE(out.find(key), std::string::npos) << key << " in " << out;
+  EXPECT_EQ(run({"bench", "cycle", "--cycles", "0"}), 2);  // out of range
+}
