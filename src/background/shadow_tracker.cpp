@@ -1,12 +1,15 @@
 #include "background/shadow_tracker.hpp"
 
+#include "background/support.hpp"
+
 #include <cassert>
 #include <cmath>
 
 namespace cellguard::background {
 
 ShadowTracker::ShadowTracker(const WorkcellConfig& cfg)
-    : ShadowTracker(cfg.grid(), ShadowTrackerOptions{cfg.people.max_speed_m_s, cfg.people.min_blob_voxels, true}) {}
+    : ShadowTracker(cfg.grid(), ShadowTrackerOptions{cfg.people.max_speed_m_s, cfg.people.min_blob_voxels, true,
+                                                     first_foot_layer(cfg.people, cfg.grid())}) {}
 
 ShadowTracker::ShadowTracker(const GridGeometry& geometry, ShadowTrackerOptions options)
     : geometry_(geometry),
@@ -41,6 +44,11 @@ void ShadowTracker::update(const BackgroundModel& model, const BitGrid& occupied
   possible_.and_not(free);
   possible_.and_not(model.background());
   possible_.and_not(robot_removal_mask);
+  for (int z = 0; z < std::min(options_.first_layer, geometry_.nz()); ++z)
+    for (int y = 0; y < geometry_.ny(); ++y) {
+      uint64_t* r = possible_.row(y, z);
+      for (int w = 0; w < possible_.words_per_row(); ++w) r[w] = 0;
+    }
   last_pruned_ = 0;
   if (options_.prune_small_shadows) prune(robot_removal_mask, raw_.observed);
 

@@ -56,6 +56,10 @@ void mark_outside_feet(std::span<const AccessFace> faces, int nx, int ny, std::v
 
 }  // namespace
 
+int first_foot_layer(const PeopleConfig& people, const GridGeometry& geometry) {
+  return foot_range(people, geometry).first;
+}
+
 // Possible feet: possible voxels of the foot layers; with the legs rule only those in a
 // 2 x 2 block (in one layer) of possible voxels, since a leg's cross-section overlaps such
 // a block and none of the voxels it overlaps is known empty.

@@ -68,6 +68,10 @@ class SupportFilter {
   BitGrid passable_, reached_, frontier_, next_, tmp_, feet_, face_layers_;
 };
 
+// The first foot layer: the lowest layer above people.floor_clearance_m (at most the last
+// layer below foot_height_m).
+int first_foot_layer(const PeopleConfig& people, const GridGeometry& geometry);
+
 // The possible feet (exposed for tests): possible voxels of layers [first, end), with the legs
 // rule only those in a 2 x 2 block of possible voxels of their layer.
 void select_feet(const BitGrid& possible, int first, int end, bool legs_rule, BitGrid& feet);

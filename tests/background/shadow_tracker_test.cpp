@@ -4,6 +4,7 @@
 
 #include <numbers>
 
+#include "background/support.hpp"
 #include "background/synthetic_cell.hpp"
 
 namespace cellguard::background {
@@ -15,6 +16,14 @@ using testing::Person;
 using testing::SyntheticCell;
 
 constexpr double kDt = 0.05;  // 20 Hz cycle: k = ceil(1.6 * 0.05 / 0.05) = 2 voxels
+
+// The layers the tracker keeps P in: from the first foot layer up (below it lies the floor's
+// hit band, where P never is).
+void clear_band(const WorkcellConfig& cfg, BitGrid& g) {
+  for (int z = 0; z < first_foot_layer(cfg.people, cfg.grid()); ++z)
+    for (int y = 0; y < g.geometry().ny(); ++y)
+      for (int x = 0; x < g.geometry().nx(); ++x) g.reset(x, y, z);
+}
 
 struct Fixture {
   WorkcellConfig cfg = default_workcell();
@@ -103,6 +112,8 @@ TEST(ShadowTracker, PersonHiddenBehindTheScreenAtStartUpStaysForeground) {
   const Person hidden{{63, 10, 1}, {68, 15, 30}, true};
   BitGrid body(t.cfg.grid());
   testing::set_box(body, hidden.lo, hidden.hi);
+  clear_band(t.cfg, body);
+  ASSERT_GT(body.count(), 0);
   for (int i = 0; i <= 40; ++i) {
     t.step(t.cell.frame(ArmPose{0.1 * i, i == 0}, {hidden}));
     ASSERT_EQ(t.fg.unobserved.count_and(body), body.count()) << "cycle " << i;
@@ -169,7 +180,11 @@ TEST(ShadowTracker, BadTimeStepResetsToTheConservativeStart) {
   const CellFrame f = t.cell.frame(ArmPose{0.0, false});
   t.removal.build(f.robot, t.mask);
   t.tracker.update(t.model, f.occupied, f.free, f.unknown, t.mask, std::nan(""), t.fg);
-  EXPECT_EQ(t.fg.all, t.tracker.untracked().all);
+  BitGrid conservative = t.tracker.untracked().all;
+  clear_band(t.cfg, conservative);
+  BitGrid all = t.fg.all;
+  clear_band(t.cfg, all);  // observed foreground in the band is still reported as observed
+  EXPECT_EQ(all, conservative);
 }
 
 }  // namespace
