@@ -4,6 +4,7 @@
 #include <cmath>
 #include <deque>
 #include <tuple>
+#include <utility>
 
 #include "background/accessibility.hpp"
 #include "background/dilation.hpp"
@@ -42,16 +43,18 @@ bool legs_rule_applies(double min_leg_diameter_m, double voxel_m) {
 // People may stand just outside the volume beyond an access face: every column on such a
 // side face holds a possible foot for the reach disc (the foot is farther than the column, so
 // this is conservative), and with z_max (people above the volume) every column does.
-void mark_outside_feet(std::span<const AccessFace> faces, int nx, int ny, std::vector<uint8_t>& foot) {
-  std::fill(foot.begin(), foot.end(), 0);
-  for (AccessFace f : faces)
-    for (int y = 0; y < ny; ++y)
-      for (int x = 0; x < nx; ++x) {
-        const bool on = f == AccessFace::z_max || (f == AccessFace::x_min && x == 0) ||
-                        (f == AccessFace::x_max && x == nx - 1) || (f == AccessFace::y_min && y == 0) ||
-                        (f == AccessFace::y_max && y == ny - 1);
-        if (on) foot[size_t(y) * nx + x] = 1;
-      }
+std::vector<uint8_t> outside_feet(std::span<const AccessFace> faces, int nx, int ny) {
+  std::vector<uint8_t> foot(size_t(nx) * size_t(ny), 0);
+  auto column = [&](int x) { for (int y = 0; y < ny; ++y) foot[size_t(y) * nx + x] = 1; };
+  auto row = [&](int y) { std::fill_n(foot.begin() + ptrdiff_t(y) * nx, nx, uint8_t(1)); };
+  for (AccessFace f : faces) switch (f) {
+      case AccessFace::x_min: column(0); break;
+      case AccessFace::x_max: column(nx - 1); break;
+      case AccessFace::y_min: row(0); break;
+      case AccessFace::y_max: row(ny - 1); break;
+      case AccessFace::z_max: std::fill(foot.begin(), foot.end(), uint8_t(1)); break;
+    }
+  return foot;
 }
 
 }  // namespace
@@ -101,11 +104,11 @@ SupportFilter::SupportFilter(const GridGeometry& geometry, const PeopleConfig& p
     : geometry_(geometry),
       foot_(size_t(geometry.nx()) * size_t(geometry.ny())),
       reach_(foot_.size()),
-      faces_(access_faces.begin(), access_faces.end()),
+      outside_feet_(outside_feet(access_faces, geometry.nx(), geometry.ny())),
       passable_(geometry), reached_(geometry), frontier_(geometry), next_(geometry), tmp_(geometry),
       feet_(geometry),
       face_layers_(geometry) {
-  mark_face_layers(faces_, face_layers_);
+  mark_face_layers(access_faces, face_layers_);
   const double s = geometry.voxel_size_m();
   legs_rule_ = legs_rule_applies(people.min_leg_diameter_m, s);
   steps_ = body_steps(people.max_body_path_m, s);
@@ -122,7 +125,7 @@ SupportFilter::SupportFilter(const GridGeometry& geometry, const PeopleConfig& p
 void SupportFilter::apply(const BitGrid& possible_foot, BitGrid& unobserved) {
   const int nx = geometry_.nx(), ny = geometry_.ny(), nz = geometry_.nz();
   select_feet(possible_foot, first_foot_layer_, foot_layers_, legs_rule_, feet_);
-  mark_outside_feet(faces_, nx, ny, foot_);
+  std::copy(outside_feet_.begin(), outside_feet_.end(), foot_.begin());
   for (int z = first_foot_layer_; z < foot_layers_; ++z)
     for (int y = 0; y < ny; ++y) {
       const uint64_t* row = feet_.row(y, z);
@@ -169,7 +172,7 @@ void SupportFilter::apply(const BitGrid& possible_foot, BitGrid& unobserved) {
     next_ &= passable_;
     next_.and_not(reached_);
     reached_ |= next_;
-    frontier_.copy_from(next_);
+    std::swap(frontier_, next_);  // no copy: next_ is overwritten by the next dilation
   }
   unobserved &= reached_;
 }
@@ -198,8 +201,7 @@ void support_filter_reference(const BitGrid& possible_foot, const PeopleConfig& 
   };
   const int r = reach_vox(people.max_reach_m, s);
   const int steps = body_steps(people.max_body_path_m, s);
-  std::vector<uint8_t> outside(size_t(g.nx()) * size_t(g.ny()));
-  mark_outside_feet(access_faces, g.nx(), g.ny(), outside);
+  const std::vector<uint8_t> outside = outside_feet(access_faces, g.nx(), g.ny());
   BitGrid faces(g);
   mark_face_layers(access_faces, faces);
   // A column is within reach when some foot-layer possible foot is (search its disc), or a

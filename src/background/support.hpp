@@ -64,7 +64,7 @@ class SupportFilter {
   std::vector<uint8_t> reach_;                  // nx * ny
   int steps_ = 1;
   bool legs_rule_ = false;
-  std::vector<AccessFace> faces_;
+  std::vector<uint8_t> outside_feet_;           // nx * ny: columns on side access faces (all with z_max)
   BitGrid passable_, reached_, frontier_, next_, tmp_, feet_, face_layers_;
 };
 

@@ -86,7 +86,6 @@ SafetyCycle::SafetyCycle(const Pipeline& pipeline, std::optional<background::Bac
       removal_(pipeline.config()),
       shadows_(pipeline.config()),
       support_(pipeline.grid(), pipeline.config().people, pipeline.config().access_faces),
-      possible_feet_(pipeline.grid()),
       foreground_(pipeline.grid()),
       tracker_(pipeline.config().people.track_gate_m),
       checker_(pipeline.config()),
@@ -229,8 +228,7 @@ void SafetyCycle::stage_background(const CycleInput& in, CycleReport& out) {
   const double dt_s = has_last_time_ ? in.time_s - last_time_s_ : -1.0;
   shadows_.update(*background_, occupied_, free_, unknown_, removal_mask_, dt_s, foreground_);
   // People stand on the floor: drop unobserved space no grounded person could reach.
-  possible_feet_.copy_from(foreground_.all);
-  support_.apply(possible_feet_, foreground_.unobserved);
+  support_.apply(foreground_.all, foreground_.unobserved);  // reads all (before it is rebuilt)
   foreground_.all.copy_from(foreground_.observed);
   foreground_.all |= foreground_.unobserved;
 }

@@ -118,7 +118,6 @@ class SafetyCycle {
   background::RobotRemovalMask removal_;
   background::ShadowTracker shadows_;
   background::SupportFilter support_;
-  BitGrid possible_feet_;
   background::Foreground foreground_;
   people::ComponentBuffers component_buffers_;
   std::vector<people::Component> components_;

@@ -48,10 +48,9 @@ std::string summary_table(const WorkcellConfig& cfg, const SummaryBuilder& summa
   }
   const Percentiles p = summary.latency().of(Stage::total);
   t += fmt::format("cycle latency: p50 {:.2f} ms, p99 {:.2f} ms, max {:.2f} ms", p.p50_ms, p.p99_ms, p.max_ms);
-  const double v3 = cfg.voxel_size_m * cfg.voxel_size_m * cfg.voxel_size_m;
   t += fmt::format("\nfused grid (mean over armed cycles): free {:.1f} %, unknown {:.1f} %, possibly a person {:.2f} m³",
                    100 * summary.mean_free_share(), 100 * summary.mean_unknown_share(),
-                   summary.mean_possibly_person_voxels() * v3);
+                   summary.mean_possibly_person_m3());
   return t;
 }
 

@@ -32,7 +32,6 @@ void SummaryBuilder::add(const CycleReport& r, const std::vector<RobotTruth>* tr
   if (!r.faults.empty()) ++fault_cycles_;
   if (!r.learning) {
     latency_.add(r.latency_ms);
-    ++armed_cycles_;
     free_share_sum_ += r.free_share;
     unknown_share_sum_ += r.unknown_share;
     possibly_person_sum_ += double(r.possibly_person_voxels);
@@ -126,16 +125,19 @@ std::string SummaryBuilder::json() const {
     lat[std::string(to_string(Stage(s)))] = {{"p50", p.p50_ms}, {"p99", p.p99_ms}, {"max", p.max_ms}};
   }
   json faults = {{"events", fault_events_}, {"cycles_with_faults", fault_cycles_}, {"by_kind", faults_by_kind_}};
-  const double n = std::max(armed_cycles_, 1);
-  json fused = {{"armed_cycles", armed_cycles_},
-                {"mean_free_share", free_share_sum_ / n},
-                {"mean_unknown_share", unknown_share_sum_ / n},
-                {"mean_possibly_person_m3", possibly_person_sum_ / n * std::pow(cfg_.voxel_size_m, 3)}};
+  json fused = {{"armed_cycles", latency_.cycles()},
+                {"mean_free_share", mean_free_share()},
+                {"mean_unknown_share", mean_unknown_share()},
+                {"mean_possibly_person_m3", mean_possibly_person_m3()}};
   json s = {{"scenario", scenario_},   {"workcell", cfg_.name}, {"cycles", cycles_},
             {"duration_s", duration_s_}, {"voxel_size_m", cfg_.voxel_size_m}, {"robots", robots},
             {"ground_truth", gt},      {"faults", faults},     {"latency_ms", lat},
             {"fused_grid", fused}};
   return s.dump(2);
+}
+
+double SummaryBuilder::mean_possibly_person_m3() const {
+  return mean(possibly_person_sum_) * std::pow(cfg_.voxel_size_m, 3);
 }
 
 void SummaryBuilder::write(const std::filesystem::path& file) const {

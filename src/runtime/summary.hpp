@@ -54,9 +54,9 @@ class SummaryBuilder {
   bool has_truth() const { return has_truth_; }
   int cycles() const { return cycles_; }
   // Means over the armed cycles (0 when none).
-  double mean_free_share() const { return armed_cycles_ ? free_share_sum_ / armed_cycles_ : 0.0; }
-  double mean_unknown_share() const { return armed_cycles_ ? unknown_share_sum_ / armed_cycles_ : 0.0; }
-  double mean_possibly_person_voxels() const { return armed_cycles_ ? possibly_person_sum_ / armed_cycles_ : 0.0; }
+  double mean_free_share() const { return mean(free_share_sum_); }
+  double mean_unknown_share() const { return mean(unknown_share_sum_); }
+  double mean_possibly_person_m3() const;
   double duration_s() const { return duration_s_; }
 
  private:
@@ -71,9 +71,9 @@ class SummaryBuilder {
   int fault_events_ = 0;
   int fault_cycles_ = 0;
   std::map<std::string, int> faults_by_kind_;
-  // Armed (not learning) cycles: sums of the fused grid's free / unknown shares and of the
-  // possibly-a-person voxels.
-  int armed_cycles_ = 0;
+  // Sums over the armed cycles (those latency_ holds) of the fused grid's free / unknown
+  // shares and of the possibly-a-person voxels.
+  double mean(double sum) const { return latency_.cycles() ? sum / double(latency_.cycles()) : 0.0; }
   double free_share_sum_ = 0, unknown_share_sum_ = 0, possibly_person_sum_ = 0;
 };
 

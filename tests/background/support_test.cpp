@@ -156,3 +156,67 @@ TEST(SupportFilter, SomeoneJustOutsideAnAccessFaceCanReachIn) {
   SupportFilter(g, people, {}).apply(none, closed);
   EXPECT_FALSE(closed.any());
 }
+
+// The safety property of the rule, on random people: a person made of two legs (discs of at
+// least min_leg_diameter_m from the floor to the hip), a torso and an arm reaching in any
+// direction within max_reach_m of a foot, with a body path shorter than max_body_path_m,
+// hidden entirely (every voxel the body overlaps is unobserved), among random other unknown
+// space and background, is never dropped, wherever it stands and with or without an access
+// face next to it.
+TEST(SupportFilter, RandomHiddenGroundedPeopleAreNeverDropped) {
+  const GridGeometry g(Vec3d(0, 0, 0), Vec3d(3, 3, 2), 0.05);
+  std::mt19937 rng(77);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  PeopleConfig people;  // defaults: foot 0.3, clearance 0.1, reach 1.2, body path 2.5, leg 0.08
+  int64_t body_voxels = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const double leg_r = 0.5 * (people.min_leg_diameter_m + 0.02 * u(rng));  // >= 8 cm across
+    const Vec2d stand(0.4 + 2.2 * u(rng), 0.4 + 2.2 * u(rng));
+    const double yaw = 2 * M_PI * u(rng), hip = 0.75 + 0.2 * u(rng), shoulder = hip + 0.5;
+    const Vec2d side(-std::sin(yaw), std::cos(yaw));
+    const Vec2d foot_a = stand + 0.1 * side, foot_b = stand - 0.1 * side;
+    // Arm: from the shoulder to a hand at most 0.75 m away, within reach of a foot
+    // (path: hip + torso + arm <= 0.95 + 0.5 + 0.75 = 2.2 m).
+    const double arm_yaw = 2 * M_PI * u(rng), arm_pitch = (u(rng) - 0.5) * M_PI;
+    const Vec3d sh(stand.x(), stand.y(), shoulder);
+    const Vec3d hand = sh + 0.75 * Vec3d(std::cos(arm_pitch) * std::cos(arm_yaw),
+                                         std::cos(arm_pitch) * std::sin(arm_yaw), std::sin(arm_pitch));
+    // Exact overlap of each voxel box with the shapes: distance from the box to a leg's or
+    // the torso's axis (with the height ranges), and to points 1 cm apart along the arm.
+    auto box_dist = [](const Vec3d& lo, const Vec3d& hi, const Vec3d& p) {
+      return (lo - p).cwiseMax(p - hi).cwiseMax(Vec3d::Zero()).norm();
+    };
+    auto flat = [](const Vec3d& v) { return Vec3d(v.x(), v.y(), 0); };
+    auto overlaps = [&](const Vec3d& lo, const Vec3d& hi) {
+      const Vec3d flo = flat(lo), fhi = flat(hi);
+      if (lo.z() <= hip && (box_dist(flo, fhi, Vec3d(foot_a.x(), foot_a.y(), 0)) <= leg_r ||
+                            box_dist(flo, fhi, Vec3d(foot_b.x(), foot_b.y(), 0)) <= leg_r))
+        return true;
+      if (hi.z() >= hip && lo.z() <= shoulder && box_dist(flo, fhi, Vec3d(stand.x(), stand.y(), 0)) <= 0.15)
+        return true;
+      for (int k = 0; k <= 75; ++k)
+        if (box_dist(lo, hi, sh + (hand - sh) * (k / 75.0)) <= 0.04) return true;
+      return false;
+    };
+    BitGrid body(g), unobserved(g);
+    for (int z = 0; z < g.nz(); ++z)
+      for (int y = 0; y < g.ny(); ++y)
+        for (int x = 0; x < g.nx(); ++x) {
+          const Vec3d lo = g.min_corner_of({x, y, z}), hi = lo + Vec3d::Constant(0.05);
+          const bool near = std::abs(lo.x() + 0.025 - stand.x()) < 1.0 && std::abs(lo.y() + 0.025 - stand.y()) < 1.0;
+          if (near && overlaps(lo, hi)) body.set(x, y, z);
+          else if (u(rng) < 0.2) unobserved.set(x, y, z);  // other unknown space
+        }
+    unobserved |= body;
+    const std::vector<AccessFace> faces =
+        trial % 2 ? std::vector<AccessFace>{} : std::vector<AccessFace>{AccessFace::x_min, AccessFace::y_max};
+    BitGrid kept = unobserved;
+    SupportFilter(g, people, faces).apply(unobserved, kept);
+    BitGrid lost = body;
+    lost.and_not(kept);
+    ASSERT_FALSE(lost.any()) << "trial " << trial << ": " << lost.count() << " of " << body.count()
+                             << " body voxels dropped";
+    body_voxels += body.count();
+  }
+  EXPECT_GT(body_voxels, 60 * 100);
+}
