@@ -5,6 +5,7 @@
 
 #include "background/accessibility.hpp"
 #include "background/dilation.hpp"
+#include "background/support.hpp"
 
 namespace cellguard::background {
 
@@ -19,11 +20,20 @@ BackgroundModel::BackgroundModel(BitGrid static_occupied, BitGrid inaccessible_u
   if (inaccessible_unknown_.geometry() != static_occupied_.geometry())
     throw std::invalid_argument("BackgroundModel: the two grids have different geometries");
   background_ |= inaccessible_unknown_;
+  update_surface_shell();
+}
+
+void BackgroundModel::update_surface_shell() {
+  surface_shell_ = BitGrid(static_occupied_.geometry());
+  BitGrid tmp(static_occupied_.geometry());
+  dilate_cube(static_occupied_, 1, tmp, surface_shell_);
+  surface_shell_.and_not(background_);
 }
 
 void BackgroundModel::absorb(const BitGrid& voxels) {
   static_occupied_ |= voxels;
   background_ |= voxels;
+  update_surface_shell();
 }
 
 bool BackgroundModel::operator==(const BackgroundModel& o) const {
@@ -32,11 +42,15 @@ bool BackgroundModel::operator==(const BackgroundModel& o) const {
          learned_frames_ == o.learned_frames_;
 }
 
+BackgroundLearner::BackgroundLearner(const WorkcellConfig& cfg)
+    : BackgroundLearner(cfg, LearnOptions{cfg.background.occupied_fraction}) {}
+
 BackgroundLearner::BackgroundLearner(const WorkcellConfig& cfg, LearnOptions options)
     : geometry_(cfg.grid()),
       access_faces_(cfg.access_faces),
       config_hash_(cfg.content_hash),
       exclusion_margin_m_(cfg.background.robot_exclusion_margin_m),
+      floor_layers_(first_foot_layer(cfg.people, cfg.grid())),
       options_(options),
       occupied_count_(geometry_, 0),
       free_count_(geometry_, 0) {}
@@ -81,6 +95,7 @@ BackgroundModel BackgroundLearner::finish(const BitGrid& robots_moving, const Bi
   walls |= robots_fixed;
   BitGrid passable(walls);
   passable.invert();
+  passable.clear_layers(0, floor_layers_);  // nobody moves through the floor's hit band
   BitGrid accessible(geometry_);
   AccessBuffers buffers(geometry_);
   accessible_space(passable, access_faces_, buffers, accessible);

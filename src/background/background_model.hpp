@@ -9,7 +9,9 @@
 //                        frames, outside the robots' learning-pose exclusion zone;
 //   inaccessible_unknown voxels not occupied, not mostly free during learning, and not
 //                        reachable from an access face without crossing static_occupied
-//                        (the inside of a closed box or a closed pedestal).
+//                        or the floor's hit band (the layers below people.floor_clearance_m:
+//                        the inside of a closed box or a closed pedestal, whose walls'
+//                        bottom voxels the band's mixed evidence leaves unknown).
 // The robots' exclusion zone (the posed occupancy of their moving links dilated by
 // background.robot_exclusion_margin_m) is never background: a robot moves, and a person
 // may later stand where it stood. The accessibility analysis at learning treats the
@@ -35,6 +37,11 @@ class BackgroundModel {
   const BitGrid& background() const { return background_; }
   const BitGrid& static_occupied() const { return static_occupied_; }
   const BitGrid& inaccessible_unknown() const { return inaccessible_unknown_; }
+  // The voxels next to static_occupied (26-neighbours) that are not background. Sensor noise
+  // at a surface (the hit band's tail behind it, mixed pixels along its edges) makes them
+  // flicker occupied now and then although nothing is there, so an occupied reading in them
+  // proves nothing new; compute_foreground treats it as unknown. Derived, not stored.
+  const BitGrid& surface_shell() const { return surface_shell_; }
   const std::vector<AccessFace>& access_faces() const { return access_faces_; }
   uint64_t config_hash() const { return config_hash_; }
   int learned_frames() const { return learned_frames_; }
@@ -54,19 +61,23 @@ class BackgroundModel {
   bool operator==(const BackgroundModel& o) const;
 
  private:
+  void update_surface_shell();
   BitGrid static_occupied_;
   BitGrid inaccessible_unknown_;
   BitGrid background_;
+  BitGrid surface_shell_;
   std::vector<AccessFace> access_faces_;
   uint64_t config_hash_ = 0;
   int learned_frames_ = 0;
 };
 
 struct LearnOptions {
-  // A voxel occupied in at least this share of the learning frames is static background.
-  // Half: sensor noise flickers a surface voxel between occupied and unknown; a voxel
-  // that is occupied half the time with nobody present is structure, not a person.
-  double occupied_fraction = 0.5;
+  // A voxel occupied in at least this share of the learning frames is static background
+  // (background.occupied_fraction). Low: sensor noise flickers the voxels at a surface, and
+  // the floor's hit band, between occupied and unknown; with nobody present, every one of
+  // them is structure, and one the learning never saw occupied flickers at run time as an
+  // "observed person" next to the surface.
+  double occupied_fraction = 0.1;
   // A voxel free in at least this share of the frames counts as observed free (not unknown).
   double free_fraction = 0.5;
 };
@@ -74,7 +85,9 @@ struct LearnOptions {
 // Accumulates learning frames; finish() builds the model. Start-up only (allocates).
 class BackgroundLearner {
  public:
-  explicit BackgroundLearner(const WorkcellConfig& cfg, LearnOptions options = {});
+  // Options from cfg.background.
+  explicit BackgroundLearner(const WorkcellConfig& cfg);
+  BackgroundLearner(const WorkcellConfig& cfg, LearnOptions options);
 
   const GridGeometry& geometry() const { return geometry_; }
   // One fused frame, classified (occupied and free; everything else is unknown).
@@ -97,6 +110,7 @@ class BackgroundLearner {
   std::vector<AccessFace> access_faces_;
   uint64_t config_hash_ = 0;
   double exclusion_margin_m_ = 0.0;
+  int floor_layers_ = 0;  // the floor's hit band: a wall for the accessibility analysis
   LearnOptions options_;
   Grid<uint16_t> occupied_count_;
   Grid<uint16_t> free_count_;

@@ -1,8 +1,13 @@
 #pragma once
 // Foreground extraction (paper §III-D) and robot removal (§III-E, first part).
 //
-//   observed   = occupied ∧ ¬background ∧ ¬robot_mask
-//   unobserved = unknown ∧ accessible ∧ ¬background ∧ ¬robot_mask
+//   observed   = occupied' ∧ ¬background ∧ ¬robot_mask
+//   unobserved = unknown' ∧ accessible ∧ ¬background ∧ ¬robot_mask
+// where an occupied reading in the background's surface shell (the voxels next to a static
+// surface, BackgroundModel::surface_shell()) counts as unknown: occupied' = occupied ∧ ¬shell,
+// unknown' = unknown ∨ (occupied ∧ shell). Such a reading is the surface's own noise as often
+// as not; a person there is still unobserved foreground wherever they could have got to
+// (ShadowTracker: nobody appears from nowhere), but the noise no longer makes people up.
 //   all        = observed ∪ unobserved
 // where accessible is recomputed every cycle (people and the moving robot make new
 // shadows) through passable = ¬occupied ∧ ¬background from the model's access faces.
@@ -27,15 +32,21 @@ struct Foreground {
 // Caller-owned per-cycle scratch, sized once.
 struct ForegroundBuffers {
   ForegroundBuffers() = default;
-  explicit ForegroundBuffers(const GridGeometry& g) : passable(g), accessible(g), access(g) {}
+  explicit ForegroundBuffers(const GridGeometry& g)
+      : occupied(g), unknown(g), passable(g), accessible(g), access(g) {}
+  BitGrid occupied, unknown;  // occupied' and unknown' of the last compute_foreground()
   BitGrid passable;
   BitGrid accessible;
   AccessBuffers access;
 };
 
-// All grids share the model's geometry. No allocation.
+// All grids share the model's geometry. No allocation. floor_layers: the voxel layers of the
+// floor's hit band (below people.floor_clearance_m, see first_foot_layer()); they are the
+// floor: never foreground, and nobody moves through them (a person on the floor always has a
+// part in the layers above, so whatever they can reach is reached through those).
 void compute_foreground(const BackgroundModel& model, const BitGrid& occupied, const BitGrid& unknown,
-                        const BitGrid& robot_removal_mask, ForegroundBuffers& buffers, Foreground& out);
+                        const BitGrid& robot_removal_mask, ForegroundBuffers& buffers, Foreground& out,
+                        int floor_layers = 0);
 
 // Builds the robot removal mask: the union of every robot's posed occupancy (with its
 // active tools and payloads, as the robot module writes it) dilated by a Euclidean ball

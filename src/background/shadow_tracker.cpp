@@ -28,7 +28,8 @@ void ShadowTracker::update(const BackgroundModel& model, const BitGrid& occupied
                            const BitGrid& unknown, const BitGrid& robot_removal_mask, double dt_s,
                            Foreground& out) {
   assert(model.geometry() == geometry_);
-  compute_foreground(model, occupied, unknown, robot_removal_mask, fg_buffers_, raw_);
+  // The floor's hit band is the floor: noise there is neither a person seen nor a seed of P.
+  compute_foreground(model, occupied, unknown, robot_removal_mask, fg_buffers_, raw_, options_.first_layer);
   if (!std::isfinite(dt_s) || dt_s < 0) initialized_ = false;
   if (!initialized_) {
     possible_.copy_from(raw_.all);
@@ -44,17 +45,13 @@ void ShadowTracker::update(const BackgroundModel& model, const BitGrid& occupied
   possible_.and_not(free);
   possible_.and_not(model.background());
   possible_.and_not(robot_removal_mask);
-  for (int z = 0; z < std::min(options_.first_layer, geometry_.nz()); ++z)
-    for (int y = 0; y < geometry_.ny(); ++y) {
-      uint64_t* r = possible_.row(y, z);
-      for (int w = 0; w < possible_.words_per_row(); ++w) r[w] = 0;
-    }
+  possible_.clear_layers(0, options_.first_layer);
   last_pruned_ = 0;
   if (options_.prune_small_shadows) prune(robot_removal_mask, raw_.observed);
 
   out.observed.copy_from(raw_.observed);
   out.unobserved.copy_from(possible_);
-  out.unobserved &= unknown;
+  out.unobserved &= fg_buffers_.unknown;  // unknown' (compute_foreground)
   out.all.copy_from(out.observed);
   out.all |= out.unobserved;
 }

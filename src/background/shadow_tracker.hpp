@@ -46,8 +46,8 @@ struct ShadowTrackerOptions {
   double max_speed_m_s = 1.6;  // people.max_speed_m_s (ISO 13855)
   int min_person_voxels = 10;  // N_p, people.min_blob_voxels
   bool prune_small_shadows = true;
-  // Voxel layers below this one (the floor's hit band, below people.floor_clearance_m) never
-  // hold P: every person also has a part in the foot layers above them (background/support.hpp),
+  // Voxel layers below this one (the floor's hit band, below people.floor_clearance_m) are the
+  // floor: they hold neither observed foreground nor P. Every person also has a part in the foot layers above them (background/support.hpp),
   // so P still follows anyone who moves, but it no longer seeps along the band's mixed
   // evidence under observed-free space to places no one could have walked to.
   int first_layer = 0;

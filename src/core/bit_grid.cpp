@@ -17,6 +17,13 @@ BitGrid::BitGrid(const GridGeometry& geometry)
 
 void BitGrid::clear() { std::fill(words_.begin(), words_.end(), 0ull); }
 
+void BitGrid::clear_layers(int z_begin, int z_end) {
+  z_begin = std::clamp(z_begin, 0, geometry_.nz());
+  z_end = std::clamp(z_end, z_begin, geometry_.nz());
+  // Layers are contiguous runs of rows: one fill.
+  std::fill(words_.begin() + row_offset(0, z_begin), words_.begin() + row_offset(0, z_end), 0ull);
+}
+
 void BitGrid::fill_all() {
   std::fill(words_.begin(), words_.end(), ~0ull);
   if (last_word_mask_ != ~0ull)

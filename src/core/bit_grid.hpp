@@ -46,6 +46,7 @@ class BitGrid {
   }
 
   void clear();      // all zero
+  void clear_layers(int z_begin, int z_end);  // layers [z_begin, z_end) zero (clamped to the grid)
   void fill_all();   // all voxels one (padding stays zero)
   BitGrid& operator|=(const BitGrid& o);
   BitGrid& operator&=(const BitGrid& o);

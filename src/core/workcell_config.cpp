@@ -129,6 +129,10 @@ void read_fusion(YamlValue v, FusionConfig& f) {
 void read_background(YamlValue v, BackgroundConfig& b) {
   MapReader m(v);
   if (auto x = m.optional("learn_frames")) b.learn_frames = x->integer_at_least(1);
+  if (auto x = m.optional("occupied_fraction")) {
+    b.occupied_fraction = x->number();
+    if (!(b.occupied_fraction > 0.0 && b.occupied_fraction <= 1.0)) x->fail_expected("a number in (0, 1]");
+  }
   if (auto x = m.optional("robot_exclusion_margin_m")) b.robot_exclusion_margin_m = x->non_negative();
   if (auto x = m.optional("allow_absorb")) b.allow_absorb = x->boolean();
   if (auto x = m.optional("absorb_after_s")) b.absorb_after_s = x->positive();

@@ -148,6 +148,7 @@ struct FusionConfig {
 
 struct BackgroundConfig {
   int learn_frames = 10;
+  double occupied_fraction = 0.1;     // share of learning frames a static voxel is occupied in
   double robot_exclusion_margin_m = 0.1;
   bool allow_absorb = false;          // optional moving background (off: paper's behaviour)
   double absorb_after_s = 60.0;

@@ -68,7 +68,7 @@ TEST(BackgroundModel, WholeRobotAsMovingIsConservative) {
 TEST(BackgroundModel, OccupiedInHalfTheFramesIsStatic) {
   const WorkcellConfig cfg = default_workcell();
   const GridGeometry g = cfg.grid();
-  BackgroundLearner learner(cfg);
+  BackgroundLearner learner(cfg, LearnOptions{0.5});
   BitGrid occ(g), free(g), none(g);
   free.fill_all();
   for (int i = 0; i < 10; ++i) {
@@ -84,6 +84,81 @@ TEST(BackgroundModel, OccupiedInHalfTheFramesIsStatic) {
   EXPECT_FALSE(m.static_occupied().test(7, 7, 7));
   EXPECT_EQ(m.static_occupied().count(), 1);
   EXPECT_EQ(m.inaccessible_unknown().count(), 0);
+}
+
+// background.occupied_fraction (default 0.1): a voxel the empty cell showed occupied in one
+// learning frame of ten is structure (surface noise), one never shown occupied is not.
+TEST(BackgroundModel, OccupiedOnceInTenFramesIsStaticByDefault) {
+  WorkcellConfig cfg = default_workcell();
+  EXPECT_DOUBLE_EQ(cfg.background.occupied_fraction, 0.1);
+  const GridGeometry g = cfg.grid();
+  BackgroundLearner learner(cfg);
+  BitGrid occ(g), free(g), none(g);
+  for (int i = 0; i < 10; ++i) {
+    occ.clear();
+    if (i == 3) occ.set(5, 5, 5);
+    free.fill_all();
+    free.and_not(occ);
+    learner.add_frame(occ, free);
+  }
+  const BackgroundModel m = learner.finish(none);
+  EXPECT_TRUE(m.static_occupied().test(5, 5, 5));
+  EXPECT_EQ(m.static_occupied().count(), 1);
+  cfg.background.occupied_fraction = 0.2;  // now two frames are needed
+  BackgroundLearner strict(cfg);
+  for (int i = 0; i < 10; ++i) {
+    occ.clear();
+    if (i == 3) occ.set(5, 5, 5);
+    free.fill_all();
+    free.and_not(occ);
+    strict.add_frame(occ, free);
+  }
+  EXPECT_EQ(strict.finish(none).static_occupied().count(), 0);
+}
+
+// The surface shell: the 26-neighbours of static surfaces that are not background.
+TEST(BackgroundModel, SurfaceShellIsTheNeighbourhoodOfStaticSurfaces) {
+  const WorkcellConfig cfg = default_workcell();
+  const GridGeometry g = cfg.grid();
+  BitGrid st(g), inacc(g);
+  st.set(10, 10, 10);
+  inacc.set(11, 10, 10);
+  const BackgroundModel m(st, inacc, cfg.access_faces, 0, 1);
+  EXPECT_EQ(m.surface_shell().count(), 27 - 2);
+  EXPECT_TRUE(m.surface_shell().test(9, 9, 9));
+  EXPECT_TRUE(m.surface_shell().test(11, 11, 11));
+  EXPECT_FALSE(m.surface_shell().test(11, 10, 10));  // background itself
+  EXPECT_FALSE(m.surface_shell().test(12, 10, 10));  // next to inaccessible space only
+  BackgroundModel absorbed = m;
+  BitGrid more(g);
+  more.set(30, 30, 30);
+  absorbed.absorb(more);
+  EXPECT_EQ(absorbed.surface_shell().count(), 2 * 26 - 1);
+}
+
+// The floor's hit band is a wall for the accessibility analysis: a closed stand whose walls'
+// bottom voxels the band leaves unknown is still closed (its inside is background).
+TEST(BackgroundModel, FloorBandSealsAClosedStandWhoseBottomEdgeIsUnknown) {
+  for (double clearance_m : {0.1, 0.0}) {
+    WorkcellConfig cfg = default_workcell();
+    cfg.people.floor_clearance_m = clearance_m;  // 0.1 m: two floor layers at 5 cm
+    const GridGeometry g = cfg.grid();
+    BitGrid occ(g), free(g), none(g), inside(g), upper(g);
+    testing::set_shell(occ, {30, 30, 0}, {36, 36, 8});
+    testing::set_box(inside, {31, 31, 1}, {35, 35, 7});
+    testing::set_box(upper, {31, 31, 2}, {35, 35, 7});  // above the band
+    free.fill_all();
+    free.and_not(occ);
+    free.and_not(inside);
+    for (int z = 0; z < 2; ++z) occ.reset(36, 33, z);  // the band: unknown, not a wall
+    BackgroundLearner learner(cfg);
+    for (int i = 0; i < 3; ++i) learner.add_frame(occ, free);
+    const BackgroundModel m = learner.finish(none);
+    if (clearance_m > 0)
+      EXPECT_EQ(m.inaccessible_unknown().count_and(upper), upper.count());
+    else
+      EXPECT_EQ(m.inaccessible_unknown().count_and(inside), 0);
+  }
 }
 
 TEST(BackgroundModel, FinishWithoutFramesThrows) {

@@ -77,19 +77,69 @@ TEST(ComputeForeground, HiddenPersonBehindTheScreenIsUnobservedForeground) {
 
 TEST(ComputeForeground, OccupiedWallsBlockAccessEveryCycle) {
   Fixture t;
-  // A person standing in a doorway-like gap is fine; here we close the screen's ends with
-  // two new (foreground) panels so the space behind it is sealed now: still unobserved
-  // foreground? No: sealed by occupied voxels, it is inaccessible this cycle.
+  // A new closed crate (foreground) in the open: its inside is unknown and sealed by occupied
+  // voxels now, so it is inaccessible this cycle and no part of the foreground.
   auto f = t.cell.frame(ArmPose{});
-  testing::set_box(f.occupied, {61, 4, 0}, {72, 4, 31});
-  testing::set_box(f.occupied, {61, 31, 0}, {72, 31, 31});
-  testing::set_box(f.occupied, {71, 5, 0}, {71, 30, 31});
-  testing::set_box(f.occupied, {61, 5, 31}, {70, 30, 31});
-  f.unknown.and_not(f.occupied);
+  const Vec3i lo{48, 52, 3}, hi{56, 60, 10};
+  BitGrid inside(t.cfg.grid()), walls(t.cfg.grid());
+  testing::set_box(walls, lo, hi);
+  testing::set_box(inside, lo + Vec3i::Ones(), hi - Vec3i::Ones());
+  walls.and_not(inside);
+  f.occupied |= walls;
+  f.free.and_not(walls);
+  f.free.and_not(inside);
+  f.unknown.and_not(walls);
+  f.unknown |= inside;
   t.removal.build(f.robot, t.mask);
   compute_foreground(t.model, f.occupied, f.unknown, t.mask, t.buffers, t.fg);
-  EXPECT_FALSE(t.fg.unobserved.test(65, 20, 10));
-  EXPECT_TRUE(t.fg.observed.test(71, 20, 10));  // the new panels are observed foreground
+  EXPECT_FALSE(t.fg.unobserved.intersects(inside));
+  EXPECT_TRUE(t.fg.observed.test(hi.x(), 55, 6));  // the crate's walls are observed foreground
+  // One voxel of the wall missing (unknown now): the inside is reachable, so foreground.
+  f.occupied.reset(hi.x(), 55, 6);
+  f.unknown.set(hi.x(), 55, 6);
+  compute_foreground(t.model, f.occupied, f.unknown, t.mask, t.buffers, t.fg);
+  EXPECT_EQ(t.fg.unobserved.count_and(inside), inside.count());
+}
+
+// An occupied reading right next to a static surface is as likely the surface's own noise:
+// it is unknown (possibly a person where one could have got to), never an observed person.
+// The same reading away from every surface is observed foreground.
+TEST(ComputeForeground, ReadingsInTheSurfaceShellAreUnknownNotObserved) {
+  Fixture t;
+  auto f = t.cell.frame(ArmPose{});
+  const Vec3i near_screen{59, 20, 10}, in_the_open{50, 55, 10};
+  ASSERT_TRUE(t.model.surface_shell().test(near_screen));
+  ASSERT_FALSE(t.model.surface_shell().test(in_the_open));
+  for (const Vec3i& v : {near_screen, in_the_open}) {
+    f.occupied.set(v);
+    f.free.reset(v.x(), v.y(), v.z());
+  }
+  t.removal.build(f.robot, t.mask);
+  compute_foreground(t.model, f.occupied, f.unknown, t.mask, t.buffers, t.fg);
+  EXPECT_FALSE(t.fg.observed.test(near_screen));
+  EXPECT_TRUE(t.fg.unobserved.test(near_screen));  // accessible from the open side
+  EXPECT_TRUE(t.fg.observed.test(in_the_open));
+  EXPECT_FALSE(t.fg.unobserved.test(in_the_open));
+}
+
+// The floor's hit band (floor_layers): never foreground, and nobody moves through it.
+TEST(ComputeForeground, FloorLayersAreNeverForegroundAndNotPassable) {
+  Fixture t;
+  auto f = t.cell.frame(ArmPose{});
+  f.occupied.set(50, 55, 1);  // noise in the band
+  f.free.reset(50, 55, 1);
+  f.occupied.set(50, 55, 3);  // above it: observed
+  f.free.reset(50, 55, 3);
+  t.removal.build(f.robot, t.mask);
+  compute_foreground(t.model, f.occupied, f.unknown, t.mask, t.buffers, t.fg, /*floor_layers=*/2);
+  EXPECT_FALSE(t.fg.observed.test(50, 55, 1));
+  EXPECT_TRUE(t.fg.observed.test(50, 55, 3));
+  for (int z = 0; z < 2; ++z)
+    for (int y = 0; y < t.cfg.grid().ny(); ++y)
+      for (int x = 0; x < t.cfg.grid().nx(); ++x) {
+        ASSERT_FALSE(t.buffers.passable.test(x, y, z));
+        ASSERT_FALSE(t.fg.all.test(x, y, z));
+      }
 }
 
 }  // namespace

@@ -91,6 +91,18 @@ TEST(GridGeometry, RejectsBadParameters) {
   EXPECT_THROW(GridGeometry(Vec3d::Ones(), Vec3d::Ones(), 0.1), std::invalid_argument);
 }
 
+TEST(BitGrid, ClearLayersClearsExactlyThoseLayers) {
+  const GridGeometry g(Vec3d(0, 0, 0), Vec3d(3.5, 0.5, 0.5), 0.05);  // 70 x 10 x 10: two words per row
+  BitGrid b(g);
+  b.fill_all();
+  b.clear_layers(2, 5);
+  for (int z = 0; z < g.nz(); ++z)
+    for (int y = 0; y < g.ny(); ++y)
+      for (int x = 0; x < g.nx(); ++x) ASSERT_EQ(b.test(x, y, z), z < 2 || z >= 5) << x << " " << y << " " << z;
+  b.clear_layers(-3, 100);  // clamped to the grid
+  EXPECT_FALSE(b.any());
+}
+
 TEST(BitGrid, WordOperationsMatchPerVoxelReference) {
   std::mt19937 rng(5);
   for (int i = 0; i < 30; ++i) {
