@@ -54,6 +54,7 @@ fusion:
 
 background:
   learn_frames: 10
+  occupied_fraction: 0.1       # occupied in 1 of 10 learning frames: structure (surface noise)
   robot_exclusion_margin_m: 0.1
   allow_absorb: false
 

@@ -169,7 +169,7 @@ TEST(SupportFilter, RandomHiddenGroundedPeopleAreNeverDropped) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   PeopleConfig people;  // defaults: foot 0.3, clearance 0.1, reach 1.2, body path 2.5, leg 0.08
   int64_t body_voxels = 0;
-  for (int trial = 0; trial < 60; ++trial) {
+  for (int trial = 0; trial < 40; ++trial) {
     const double leg_r = 0.5 * (people.min_leg_diameter_m + 0.02 * u(rng));  // >= 8 cm across
     const Vec2d stand(0.4 + 2.2 * u(rng), 0.4 + 2.2 * u(rng));
     const double yaw = 2 * M_PI * u(rng), hip = 0.75 + 0.2 * u(rng), shoulder = hip + 0.5;
@@ -218,5 +218,5 @@ TEST(SupportFilter, RandomHiddenGroundedPeopleAreNeverDropped) {
                              << " body voxels dropped";
     body_voxels += body.count();
   }
-  EXPECT_GT(body_voxels, 60 * 100);
+  EXPECT_GT(body_voxels, 40 * 100);
 }

@@ -92,6 +92,7 @@ TEST(EvalDetection, SmallCampaignWithinDesignSpeedHasNoMisses) {
   o.trials_per_group = 1;
   o.objects = {TestObject::body};
   o.sensor_scale = 0.5;  // a quarter of the rays: the test stays fast under sanitizers
+  o.voxel_size_m = 0.1;  // and an eighth of the voxels (the logic is the same)
   o.speed_classes = {0};
   o.occluder_layouts = {0};
   const auto dir = out_dir("detection");

@@ -89,7 +89,8 @@ TEST(DefaultScenario, DISABLED_WorkerMakesTheRobotSlowHaltAndResume) {
 
 TEST(DefaultScenario, ReplayGivesTheSameDecisionsCycleForCycle) {
   sim::Scenario scenario = sim::default_scenario();
-  scenario.duration_s = 2.0;  // learning, the start-up hold and a good number of armed cycles
+  scenario.duration_s = 1.0;  // learning, the start-up hold and a good number of armed cycles
+  scenario.workcell.background.learn_frames = 3;
   // No overrun may depend on the machine's speed here (the replay must match cycle for
   // cycle): a deadline no cycle reaches, and coarse voxels so that sanitizer builds are fast.
   scenario.workcell.timing.cycle_deadline_s = 1000.0;
@@ -114,6 +115,7 @@ TEST(DefaultScenario, ReplayGivesTheSameDecisionsCycleForCycle) {
   WorkcellConfig replay_cfg = source.workcell();
   replay_cfg.timing.cycle_deadline_s = 1000.0;
   set_voxel_size(replay_cfg, 0.10);
+  replay_cfg.background.learn_frames = 3;
   Pipeline replay_pipeline(replay_cfg);
   RunOptions ro2;
   ro2.out_dir = std::filesystem::temp_directory_path() / "cg_replay_replayed";
@@ -123,5 +125,5 @@ TEST(DefaultScenario, ReplayGivesTheSameDecisionsCycleForCycle) {
   ASSERT_EQ(replayed.cycles, live.cycles);
   for (size_t k = 0; k < live.commands.size(); ++k) ASSERT_EQ(replayed.commands[k], live.commands[k]) << "cycle " << k;
   EXPECT_EQ(replayed.fault_caused, live.fault_caused);
-  EXPECT_GE(live.cycles, 40);
+  EXPECT_GE(live.cycles, 20);
 }

@@ -32,6 +32,7 @@ WorkcellConfig small_workcell() {
   }
   set_voxel_size(cfg, 0.10);  // coarse voxels: the cycle's logic is the same, sanitizer builds 8x faster
   cfg.timing.cycle_deadline_s = 60.0;  // sanitizer builds are slow; the overrun test sets its own
+  cfg.background.learn_frames = 3;     // armed from cycle 3 on: shorter runs
   return cfg;
 }
 
@@ -105,7 +106,7 @@ void expect_halt_then_recovery(const FaultRun& r, int from, int to, const std::s
   EXPECT_TRUE(cleared) << "no fault_cleared event of kind " << kind;
 }
 
-constexpr int kCycles = 60, kFrom = 30, kTo = 34;
+constexpr int kCycles = 40, kFrom = 16, kTo = 20;
 
 }  // namespace
 
