@@ -28,8 +28,8 @@ people:
   intrusion_allowance_m: 0.0   # C of ISO 13855
   measurement_uncertainty_m: 0.05   # Z_d of ISO/TS 15066
   track_gate_m: 0.8
-  foot_height_m: 0.3           # people stand on the floor ...
-  floor_clearance_m: 0.1       # ... above the floor's own hit band
+  foot_height_m: 0.45          # people stand on the floor ...
+  floor_clearance_m: 0.25       # ... above the floor's own hit band (`cellguard validate` prints its height)
   max_reach_m: 1.2             # ... and reach at most this far from their feet
   max_body_path_m: 2.5         # foot to fingertip through the body (raised arm)
   min_leg_diameter_m: 0.08     # every leg or shoe below foot_height_m is at least this thick

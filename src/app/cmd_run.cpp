@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "app/commands.hpp"
+#include "app/workcell_summary.hpp"
 #include "io/recording.hpp"
 #include "runtime/run.hpp"
 #include "sim/scenario.hpp"
@@ -85,6 +86,7 @@ void register_run(CLI::App& app, CommandResult& result) {
       if (!a->quiet) std::cout << fmt::format("cellguard run: scenario '{}', {:.1f} s, {} sensors, {} robot(s), voxel {:.3f} m\n",
                                               name, sim.scenario().duration_s, pipeline.config().sensors.size(),
                                               pipeline.robots().size(), pipeline.config().voxel_size_m);
+      if (!a->quiet) std::cout << floor_band_line(pipeline.config());
       runtime::run_safety(pipeline, sim, &sim, &commands, run_options(*a, name));
       print_outputs(*a);
       return int(exit_ok);

@@ -2,7 +2,22 @@
 
 #include <fmt/format.h>
 
+#include "sensors/floor_band.hpp"
+
 namespace cellguard::app {
+
+std::string floor_band_line(const WorkcellConfig& cfg) {
+  const FloorBand fb = floor_hit_band(cfg);
+  std::string s = fmt::format(
+      "  floor band  floor hits reach up to {:.3f} m (median {:.3f} m; worst: {} at ({:.2f}, {:.2f})); "
+      "people.floor_clearance_m {:.3f} m\n",
+      fb.max_m, fb.p50_m, fb.worst_sensor.empty() ? "-" : fb.worst_sensor, fb.worst_xy_m.x(), fb.worst_xy_m.y(),
+      cfg.people.floor_clearance_m);
+  if (fb.max_m > cfg.people.floor_clearance_m)
+    s += "  WARNING     people.floor_clearance_m lies below the floor's hit band: its mixed evidence above the "
+         "clearance counts as possible feet and holds robots (docs/background.md, \"Floor band\")\n";
+  return s;
+}
 
 std::string workcell_summary(const WorkcellConfig& cfg) {
   const GridGeometry g = cfg.grid();
@@ -26,6 +41,7 @@ std::string workcell_summary(const WorkcellConfig& cfg) {
   s += fmt::format("  people      max speed {:.2f} m/s -> safety radius {:.3f} m (+{:.3f} m allowance), N_p = {}\n",
                    cfg.people.max_speed_m_s, cfg.people.max_speed_m_s * t.danger_horizon_s(),
                    cfg.people.intrusion_allowance_m + cfg.people.measurement_uncertainty_m, cfg.people.min_blob_voxels);
+  s += floor_band_line(cfg);
   std::string faces;
   for (auto f : cfg.access_faces) faces += std::string(faces.empty() ? "" : ", ") + std::string(to_string(f));
   s += fmt::format("  access      {}\n", faces.empty() ? "none" : faces);
