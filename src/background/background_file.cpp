@@ -17,6 +17,7 @@
 #include <string>
 
 #include "background/background_model.hpp"
+#include "background/support.hpp"
 #include "core/config_error.hpp"
 
 namespace cellguard::background {
@@ -185,7 +186,8 @@ BackgroundModel BackgroundModel::load(const std::filesystem::path& file, const W
     throw ConfigError(fmt::format("background file '{}': corrupt: padding bits set", name));
   if (frames < 1)
     throw ConfigError(fmt::format("background file '{}': corrupt: learned frames {}, expected >= 1", name, frames));
-  return BackgroundModel(std::move(occupied), std::move(inaccessible), cfg.access_faces, hash, frames);
+  return BackgroundModel(std::move(occupied), std::move(inaccessible), cfg.access_faces, hash, frames,
+                         first_foot_layer(cfg.people, cfg.grid()));
 }
 
 }  // namespace cellguard::background

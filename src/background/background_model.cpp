@@ -10,23 +10,29 @@
 namespace cellguard::background {
 
 BackgroundModel::BackgroundModel(BitGrid static_occupied, BitGrid inaccessible_unknown,
-                                 std::vector<AccessFace> access_faces, uint64_t config_hash, int learned_frames)
+                                 std::vector<AccessFace> access_faces, uint64_t config_hash, int learned_frames,
+                                 int floor_layers)
     : static_occupied_(std::move(static_occupied)),
       inaccessible_unknown_(std::move(inaccessible_unknown)),
       background_(static_occupied_),
+      surface_shell_(static_occupied_.geometry()),
+      scratch_(static_occupied_.geometry()),
       access_faces_(std::move(access_faces)),
       config_hash_(config_hash),
-      learned_frames_(learned_frames) {
+      learned_frames_(learned_frames),
+      floor_layers_(floor_layers) {
   if (inaccessible_unknown_.geometry() != static_occupied_.geometry())
     throw std::invalid_argument("BackgroundModel: the two grids have different geometries");
   background_ |= inaccessible_unknown_;
+  scratch_.fill_all();
+  scratch_.clear_layers(floor_layers_, background_.geometry().nz());
+  background_ |= scratch_;  // the floor layers
   update_surface_shell();
 }
 
+// No allocation (absorb() may run during a run).
 void BackgroundModel::update_surface_shell() {
-  surface_shell_ = BitGrid(static_occupied_.geometry());
-  BitGrid tmp(static_occupied_.geometry());
-  dilate_cube(static_occupied_, 1, tmp, surface_shell_);
+  dilate_cube(static_occupied_, 1, scratch_, surface_shell_);
   surface_shell_.and_not(background_);
 }
 
@@ -39,7 +45,7 @@ void BackgroundModel::absorb(const BitGrid& voxels) {
 bool BackgroundModel::operator==(const BackgroundModel& o) const {
   return static_occupied_ == o.static_occupied_ && inaccessible_unknown_ == o.inaccessible_unknown_ &&
          access_faces_ == o.access_faces_ && config_hash_ == o.config_hash_ &&
-         learned_frames_ == o.learned_frames_;
+         learned_frames_ == o.learned_frames_ && floor_layers_ == o.floor_layers_;
 }
 
 BackgroundLearner::BackgroundLearner(const WorkcellConfig& cfg)
@@ -105,7 +111,7 @@ BackgroundModel BackgroundLearner::finish(const BitGrid& robots_moving, const Bi
   inaccessible_unknown.and_not(exclusion);
   inaccessible_unknown.and_not(static_occupied);
   return BackgroundModel(std::move(static_occupied), std::move(inaccessible_unknown), access_faces_,
-                         config_hash_, frames_);
+                         config_hash_, frames_, floor_layers_);
 }
 
 }  // namespace cellguard::background

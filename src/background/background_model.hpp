@@ -9,9 +9,14 @@
 //                        frames, outside the robots' learning-pose exclusion zone;
 //   inaccessible_unknown voxels not occupied, not mostly free during learning, and not
 //                        reachable from an access face without crossing static_occupied
-//                        or the floor's hit band (the layers below people.floor_clearance_m:
-//                        the inside of a closed box or a closed pedestal, whose walls'
-//                        bottom voxels the band's mixed evidence leaves unknown).
+//                        or the floor's hit band (the inside of a closed box or a closed
+//                        pedestal, whose walls' bottom voxels the band's mixed evidence
+//                        leaves unknown);
+//   floor layers         the floor's hit band itself, the layers below
+//                        people.floor_clearance_m (first_foot_layer()): the floor. So they are
+//                        never foreground, nobody moves through them, and P never holds them
+//                        (a person on the floor always has a part in the layers above).
+//                        Derived from the workcell config, not stored in the file.
 // The robots' exclusion zone (the posed occupancy of their moving links dilated by
 // background.robot_exclusion_margin_m) is never background: a robot moves, and a person
 // may later stand where it stood. The accessibility analysis at learning treats the
@@ -31,7 +36,7 @@ class BackgroundModel {
  public:
   BackgroundModel() = default;
   BackgroundModel(BitGrid static_occupied, BitGrid inaccessible_unknown, std::vector<AccessFace> access_faces,
-                  uint64_t config_hash, int learned_frames);
+                  uint64_t config_hash, int learned_frames, int floor_layers);
 
   const GridGeometry& geometry() const { return background_.geometry(); }
   const BitGrid& background() const { return background_; }
@@ -45,6 +50,7 @@ class BackgroundModel {
   const std::vector<AccessFace>& access_faces() const { return access_faces_; }
   uint64_t config_hash() const { return config_hash_; }
   int learned_frames() const { return learned_frames_; }
+  int floor_layers() const { return floor_layers_; }
 
   // Moving background (optional): adds voxels to static_occupied. Only BackgroundAbsorber
   // calls this, and only when background.allow_absorb is true.
@@ -65,10 +71,11 @@ class BackgroundModel {
   BitGrid static_occupied_;
   BitGrid inaccessible_unknown_;
   BitGrid background_;
-  BitGrid surface_shell_;
+  BitGrid surface_shell_, scratch_;
   std::vector<AccessFace> access_faces_;
   uint64_t config_hash_ = 0;
   int learned_frames_ = 0;
+  int floor_layers_ = 0;
 };
 
 struct LearnOptions {

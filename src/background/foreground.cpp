@@ -5,8 +5,7 @@
 namespace cellguard::background {
 
 void compute_foreground(const BackgroundModel& model, const BitGrid& occupied, const BitGrid& unknown,
-                        const BitGrid& robot_removal_mask, ForegroundBuffers& buffers, Foreground& out,
-                        int floor_layers) {
+                        const BitGrid& robot_removal_mask, ForegroundBuffers& buffers, Foreground& out) {
   const BitGrid& bg = model.background();
   assert(occupied.geometry() == bg.geometry() && unknown.geometry() == bg.geometry() &&
          robot_removal_mask.geometry() == bg.geometry());
@@ -21,13 +20,11 @@ void compute_foreground(const BackgroundModel& model, const BitGrid& occupied, c
   buffers.passable.copy_from(buffers.occupied);
   buffers.passable |= bg;
   buffers.passable.invert();
-  buffers.passable.clear_layers(0, floor_layers);
   accessible_space(buffers.passable, model.access_faces(), buffers.access, buffers.accessible);
 
   out.observed.copy_from(buffers.occupied);
   out.observed.and_not(bg);
   out.observed.and_not(robot_removal_mask);
-  out.observed.clear_layers(0, floor_layers);
 
   out.unobserved.copy_from(buffers.unknown);
   out.unobserved &= buffers.accessible;  // accessible ⊆ ¬background

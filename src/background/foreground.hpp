@@ -40,13 +40,10 @@ struct ForegroundBuffers {
   AccessBuffers access;
 };
 
-// All grids share the model's geometry. No allocation. floor_layers: the voxel layers of the
-// floor's hit band (below people.floor_clearance_m, see first_foot_layer()); they are the
-// floor: never foreground, and nobody moves through them (a person on the floor always has a
-// part in the layers above, so whatever they can reach is reached through those).
+// All grids share the model's geometry. No allocation. The floor's hit band is part of the
+// model's background (BackgroundModel::floor_layers()), so it is never foreground and not passable.
 void compute_foreground(const BackgroundModel& model, const BitGrid& occupied, const BitGrid& unknown,
-                        const BitGrid& robot_removal_mask, ForegroundBuffers& buffers, Foreground& out,
-                        int floor_layers = 0);
+                        const BitGrid& robot_removal_mask, ForegroundBuffers& buffers, Foreground& out);
 
 // Builds the robot removal mask: the union of every robot's posed occupancy (with its
 // active tools and payloads, as the robot module writes it) dilated by a Euclidean ball

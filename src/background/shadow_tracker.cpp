@@ -1,6 +1,5 @@
 #include "background/shadow_tracker.hpp"
 
-#include "background/support.hpp"
 
 #include <cassert>
 #include <cmath>
@@ -8,8 +7,7 @@
 namespace cellguard::background {
 
 ShadowTracker::ShadowTracker(const WorkcellConfig& cfg)
-    : ShadowTracker(cfg.grid(), ShadowTrackerOptions{cfg.people.max_speed_m_s, cfg.people.min_blob_voxels, true,
-                                                     first_foot_layer(cfg.people, cfg.grid())}) {}
+    : ShadowTracker(cfg.grid(), ShadowTrackerOptions{cfg.people.max_speed_m_s, cfg.people.min_blob_voxels, true}) {}
 
 ShadowTracker::ShadowTracker(const GridGeometry& geometry, ShadowTrackerOptions options)
     : geometry_(geometry),
@@ -28,8 +26,7 @@ void ShadowTracker::update(const BackgroundModel& model, const BitGrid& occupied
                            const BitGrid& unknown, const BitGrid& robot_removal_mask, double dt_s,
                            Foreground& out) {
   assert(model.geometry() == geometry_);
-  // The floor's hit band is the floor: noise there is neither a person seen nor a seed of P.
-  compute_foreground(model, occupied, unknown, robot_removal_mask, fg_buffers_, raw_, options_.first_layer);
+  compute_foreground(model, occupied, unknown, robot_removal_mask, fg_buffers_, raw_);
   if (!std::isfinite(dt_s) || dt_s < 0) initialized_ = false;
   if (!initialized_) {
     possible_.copy_from(raw_.all);
@@ -43,9 +40,8 @@ void ShadowTracker::update(const BackgroundModel& model, const BitGrid& occupied
     possible_ |= raw_.observed;
   }
   possible_.and_not(free);
-  possible_.and_not(model.background());
+  possible_.and_not(model.background());  // with the floor's hit band
   possible_.and_not(robot_removal_mask);
-  possible_.clear_layers(0, options_.first_layer);
   last_pruned_ = 0;
   if (options_.prune_small_shadows) prune(robot_removal_mask, raw_.observed);
 

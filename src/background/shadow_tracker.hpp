@@ -11,6 +11,7 @@
 //   P_0 = ∅                      (right after background learning, which needs an empty cell)
 //   P_t = ( cube(P_{t-1} ∪ access-face layers, k_t) ∪ observed foreground_t )
 //         ∧ ¬free_t ∧ ¬background ∧ ¬robot_mask_t,            k_t = ceil(v_max dt / voxel)
+//   (background holds the floor's hit band: P never lies there, BackgroundModel::floor_layers())
 //   unobserved foreground_t = P_t ∧ unknown_t
 //
 // A voxel observed free now holds nobody. A voxel not within k_t voxels (per axis) of a
@@ -46,11 +47,6 @@ struct ShadowTrackerOptions {
   double max_speed_m_s = 1.6;  // people.max_speed_m_s (ISO 13855)
   int min_person_voxels = 10;  // N_p, people.min_blob_voxels
   bool prune_small_shadows = true;
-  // Voxel layers below this one (the floor's hit band, below people.floor_clearance_m) are the
-  // floor: they hold neither observed foreground nor P. Every person also has a part in the foot layers above them (background/support.hpp),
-  // so P still follows anyone who moves, but it no longer seeps along the band's mixed
-  // evidence under observed-free space to places no one could have walked to.
-  int first_layer = 0;
 };
 
 class ShadowTracker {

@@ -92,28 +92,24 @@ TEST(BackgroundModel, OccupiedOnceInTenFramesIsStaticByDefault) {
   WorkcellConfig cfg = default_workcell();
   EXPECT_DOUBLE_EQ(cfg.background.occupied_fraction, 0.1);
   const GridGeometry g = cfg.grid();
-  BackgroundLearner learner(cfg);
-  BitGrid occ(g), free(g), none(g);
-  for (int i = 0; i < 10; ++i) {
-    occ.clear();
-    if (i == 3) occ.set(5, 5, 5);
-    free.fill_all();
-    free.and_not(occ);
-    learner.add_frame(occ, free);
-  }
-  const BackgroundModel m = learner.finish(none);
+  // Ten frames of an empty cell in which voxel (5, 5, 5) shows occupied once.
+  auto learn_one_flicker = [&](const WorkcellConfig& c) {
+    BackgroundLearner learner(c);
+    BitGrid occ(g), free(g);
+    for (int i = 0; i < 10; ++i) {
+      occ.clear();
+      if (i == 3) occ.set(5, 5, 5);
+      free.fill_all();
+      free.and_not(occ);
+      learner.add_frame(occ, free);
+    }
+    return learner.finish(BitGrid(g));
+  };
+  const BackgroundModel m = learn_one_flicker(cfg);
   EXPECT_TRUE(m.static_occupied().test(5, 5, 5));
   EXPECT_EQ(m.static_occupied().count(), 1);
   cfg.background.occupied_fraction = 0.2;  // now two frames are needed
-  BackgroundLearner strict(cfg);
-  for (int i = 0; i < 10; ++i) {
-    occ.clear();
-    if (i == 3) occ.set(5, 5, 5);
-    free.fill_all();
-    free.and_not(occ);
-    strict.add_frame(occ, free);
-  }
-  EXPECT_EQ(strict.finish(none).static_occupied().count(), 0);
+  EXPECT_EQ(learn_one_flicker(cfg).static_occupied().count(), 0);
 }
 
 // The surface shell: the 26-neighbours of static surfaces that are not background.
@@ -123,7 +119,7 @@ TEST(BackgroundModel, SurfaceShellIsTheNeighbourhoodOfStaticSurfaces) {
   BitGrid st(g), inacc(g);
   st.set(10, 10, 10);
   inacc.set(11, 10, 10);
-  const BackgroundModel m(st, inacc, cfg.access_faces, 0, 1);
+  const BackgroundModel m(st, inacc, cfg.access_faces, 0, 1, /*floor_layers=*/0);
   EXPECT_EQ(m.surface_shell().count(), 27 - 2);
   EXPECT_TRUE(m.surface_shell().test(9, 9, 9));
   EXPECT_TRUE(m.surface_shell().test(11, 11, 11));
@@ -134,6 +130,26 @@ TEST(BackgroundModel, SurfaceShellIsTheNeighbourhoodOfStaticSurfaces) {
   more.set(30, 30, 30);
   absorbed.absorb(more);
   EXPECT_EQ(absorbed.surface_shell().count(), 2 * 26 - 1);
+}
+
+// The floor layers are background, whole; the layer above them is not. The shell leaves them out.
+TEST(BackgroundModel, FloorLayersArePartOfTheBackground) {
+  const WorkcellConfig cfg = default_workcell();
+  const GridGeometry g = cfg.grid();
+  BitGrid st(g), none(g);
+  st.set(10, 10, 2);
+  const BackgroundModel m(st, none, cfg.access_faces, 0, 1, /*floor_layers=*/2);
+  EXPECT_EQ(m.floor_layers(), 2);
+  EXPECT_EQ(m.background().count(), 2 * int64_t(g.nx()) * g.ny() + 1);
+  for (int z = 0; z < 3; ++z)
+    for (int y = 0; y < g.ny(); ++y)
+      for (int x = 0; x < g.nx(); ++x)
+        ASSERT_EQ(m.background().test(x, y, z), z < 2 || (x == 10 && y == 10)) << x << " " << y << " " << z;
+  EXPECT_EQ(m.surface_shell().count(), 8 + 9);  // the ring around (10, 10, 2) and the layer above
+  // The learner derives them from people.floor_clearance_m (0.1 m at 5 cm: two layers).
+  BackgroundLearner learner(cfg);
+  learner.add_frame(none, none);
+  EXPECT_EQ(learner.finish(none).floor_layers(), 2);
 }
 
 // The floor's hit band is a wall for the accessibility analysis: a closed stand whose walls'

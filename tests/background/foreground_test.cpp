@@ -70,9 +70,13 @@ TEST(ComputeForeground, HiddenPersonBehindTheScreenIsUnobservedForeground) {
   const Person hidden{{63, 10, 1}, {68, 15, 34}, true};  // invisible to every sensor
   t.run(ArmPose{}, {hidden});
   BitGrid body(t.cfg.grid());
-  testing::set_box(body, hidden.lo, {68, 15, 30});  // the part inside the screen's shadow
+  // The part inside the screen's shadow, above the floor's hit band (layers 0-1 are the floor).
+  testing::set_box(body, {63, 10, t.model.floor_layers()}, {68, 15, 30});
   EXPECT_EQ(t.fg.unobserved.count_and(body), body.count());
   EXPECT_FALSE(t.fg.observed.intersects(body));
+  BitGrid feet(t.cfg.grid());
+  testing::set_box(feet, hidden.lo, {68, 15, t.model.floor_layers() - 1});
+  EXPECT_FALSE(t.fg.all.intersects(feet));
 }
 
 TEST(ComputeForeground, OccupiedWallsBlockAccessEveryCycle) {
@@ -122,7 +126,7 @@ TEST(ComputeForeground, ReadingsInTheSurfaceShellAreUnknownNotObserved) {
   EXPECT_FALSE(t.fg.unobserved.test(in_the_open));
 }
 
-// The floor's hit band (floor_layers): never foreground, and nobody moves through it.
+// The floor's hit band (the model's floor layers): never foreground, and nobody moves through it.
 TEST(ComputeForeground, FloorLayersAreNeverForegroundAndNotPassable) {
   Fixture t;
   auto f = t.cell.frame(ArmPose{});
@@ -131,7 +135,8 @@ TEST(ComputeForeground, FloorLayersAreNeverForegroundAndNotPassable) {
   f.occupied.set(50, 55, 3);  // above it: observed
   f.free.reset(50, 55, 3);
   t.removal.build(f.robot, t.mask);
-  compute_foreground(t.model, f.occupied, f.unknown, t.mask, t.buffers, t.fg, /*floor_layers=*/2);
+  ASSERT_EQ(t.model.floor_layers(), 2);  // people.floor_clearance_m 0.1 m at 5 cm
+  compute_foreground(t.model, f.occupied, f.unknown, t.mask, t.buffers, t.fg);
   EXPECT_FALSE(t.fg.observed.test(50, 55, 1));
   EXPECT_TRUE(t.fg.observed.test(50, 55, 3));
   for (int z = 0; z < 2; ++z)
