@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <numbers>
+#include <random>
 
 #include "background/support.hpp"
 #include "background/synthetic_cell.hpp"
@@ -103,6 +104,78 @@ TEST(ShadowTracker, PersonWalkingIntoTheRobotShadowStaysForeground) {
     }
   }
   EXPECT_GE(t.fg.unobserved.count_and(shadow), 18);
+}
+
+// Property: people enter through the x_min access face after an empty-cell start and walk at up
+// to people.max_speed_m_s to random places, also right next to the box and the screen (in the
+// background's surface shell), while the arm swings lowered; every cycle each voxel of their
+// body is seen occupied or hidden (unknown) at random. Every body voxel that is not the floor,
+// static structure or the robot's removal mask is foreground in every cycle.
+TEST(ShadowTracker, RandomPeopleWalkingAtMaxSpeedAreAlwaysForeground) {
+  std::mt19937 rng(2026);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double step_vox = 1.6 * kDt / 0.05;  // max speed per cycle, in voxels
+  int64_t checked = 0, in_shell = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    Fixture t;
+    t.step(t.cell.frame(ArmPose{0.0, true}));
+    t.tracker.assume_empty_cell();
+    // Two people of 6 x 6 x 34 voxels (0.3 x 0.3 x 1.7 m), starting just outside x_min.
+    struct Walker { Vec2d at, target; };
+    std::vector<Walker> people(2);
+    auto pick = [&] {  // anywhere at least 0.85 m (in x or y) from the robot's column axis
+      for (;;) {
+        const Vec2d p(1 + 72 * u(rng), 1 + 72 * u(rng));
+        if (std::abs(p.x() + 3 - 40) > 17 || std::abs(p.y() + 3 - 40) > 17) return p;
+      }
+    };
+    for (auto& w : people) w = {Vec2d(-6, 5 + 65 * u(rng)), pick()};  // just outside
+    auto box_of = [](const Vec2d& at) {
+      return std::pair<Vec3i, Vec3i>{Vec3i(int(std::floor(at.x())), int(std::floor(at.y())), 1),
+                                     Vec3i(int(std::floor(at.x())) + 5, int(std::floor(at.y())) + 5, 34)};
+    };
+    auto overlaps_static = [&](const Vec2d& at) {
+      const auto [lo, hi] = box_of(at);
+      for (int z = t.model.floor_layers(); z <= hi.z(); ++z)
+        for (int y = std::max(0, lo.y()); y <= std::min(79, hi.y()); ++y)
+          for (int x = std::max(0, lo.x()); x <= std::min(79, hi.x()); ++x)
+            if (t.model.background().test(x, y, z)) return true;
+      return false;
+    };
+    for (int cycle = 0; cycle < 50; ++cycle) {
+      const ArmPose pose{0.15 * cycle, false};
+      CellFrame f = t.cell.frame(pose);
+      BitGrid want(t.cfg.grid());
+      for (auto& w : people) {
+        const Vec2d d = w.target - w.at;
+        const double len = d.norm();
+        const Vec2d next = len <= step_vox ? w.target : Vec2d(w.at + d * (step_vox * u(rng) / len));
+        if (!overlaps_static(next)) w.at = next;  // bodies do not walk through structure
+        if (len <= step_vox || overlaps_static(next)) w.target = pick();
+        const auto [lo, hi] = box_of(w.at);
+        for (int z = lo.z(); z <= hi.z(); ++z)
+          for (int y = std::max(0, lo.y()); y <= std::min(79, hi.y()); ++y)
+            for (int x = std::max(0, lo.x()); x <= std::min(79, hi.x()); ++x) {
+              if (u(rng) < 0.5) f.occupied.set(x, y, z);
+              else f.unknown.set(x, y, z);
+              f.free.reset(x, y, z);
+              want.set(x, y, z);
+            }
+      }
+      f.unknown.and_not(f.occupied);
+      t.step(f);
+      want.and_not(t.model.background());  // the floor's hit band and static structure
+      want.and_not(t.mask);
+      BitGrid lost(want);
+      lost.and_not(t.fg.all);
+      ASSERT_FALSE(lost.any()) << "trial " << trial << " cycle " << cycle << ": " << lost.count() << " of "
+                               << want.count() << " body voxels are not foreground";
+      checked += want.count();
+      in_shell += want.count_and(t.model.surface_shell());
+    }
+  }
+  EXPECT_GT(checked, 12 * 50 * 1000);
+  EXPECT_GT(in_shell, 0) << "the walks must also touch surfaces";
 }
 
 // (c) A person standing behind the screen at start-up, invisible to every sensor, stays
