@@ -67,6 +67,28 @@ void BM_DangerZone(benchmark::State& st, const std::string& name, double voxel_m
   }
   st.counters["zone_voxels"] = double(out.count());
   st.counters["horizon_s"] = timing.danger_horizon_s();
+  st.counters["samples"] = double(d.sweep_samples);
+  st.counters["boundary_cells"] = double(d.sweep_boundary_cells);
+  st.counters["shortcut_share"] = d.sweep_boundary_cells ? double(d.sweep_shortcut_cells) / double(d.sweep_boundary_cells) : 0.0;
+}
+
+// The same zone by the reference twin (the previous sweep), for a same-run comparison.
+void BM_DangerZoneReference(benchmark::State& st, const std::string& name, double voxel_m) {
+  const RobotModel& m = bench_model(name, voxel_m);
+  RobotData d(m);
+  BitGrid out(m.fused_grid()), fast(m.fused_grid());
+  std::vector<double> q, qd;
+  state(m, q, qd);
+  const TimingConfig timing;
+  for (auto _ : st) {
+    reference_swept_zone(m, q, qd, timing.danger_horizon_s(), d, out);
+    benchmark::DoNotOptimize(out.words());
+  }
+  danger_zone(m, timing, q, qd, d, fast);
+  st.counters["zone_voxels"] = double(out.count());
+  st.counters["fast_zone_voxels"] = double(fast.count());
+  st.counters["only_in_fast"] = double(fast.count() - fast.count_and(out));
+  st.counters["only_in_reference"] = double(out.count() - fast.count_and(out));
 }
 
 void BM_WarningZone(benchmark::State& st, const std::string& name, double voxel_m) {
@@ -116,6 +138,10 @@ BENCHMARK_CAPTURE(BM_DangerZone, ur10e_5cm, "ur10e", 0.05)->Unit(benchmark::kMil
 BENCHMARK_CAPTURE(BM_DangerZone, panda_5cm, "franka_panda", 0.05)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_DangerZone, ur10e_2cm, "ur10e", 0.02)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_DangerZone, panda_2cm, "franka_panda", 0.02)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_DangerZoneReference, ur10e_5cm, "ur10e", 0.05)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_DangerZoneReference, panda_5cm, "franka_panda", 0.05)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_DangerZoneReference, ur10e_2cm, "ur10e", 0.02)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_DangerZoneReference, panda_2cm, "franka_panda", 0.02)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_WarningZone, ur10e_5cm, "ur10e", 0.05)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_WarningZone, panda_5cm, "franka_panda", 0.05)->Unit(benchmark::kMillisecond);
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "robot/internal/arc_sweep.hpp"
 #include "robot/internal/bit_ops.hpp"
 
 namespace cellguard {
@@ -80,6 +81,8 @@ void make_samples(const Stage& s, const GridGeometry& mg, RobotData& d) {
   }
 }
 
+// The previous sweep, kept as the simple twin of the fast one (reference_swept_zone):
+// one rotation matrix per stage sample, each point uses every stride-th of them.
 class Sweeper {
  public:
   Sweeper(RobotData& d)
@@ -181,8 +184,8 @@ Stage make_stage(const RobotModel& model, const RobotData& d, int link) {
 }
 
 // Sweeps one link (its cloud, its attached tools, its accumulated children) through
-// its joint's interval into the accumulator of `dst_slot`.
-void sweep_link(const RobotModel& model, RobotData& d, int link, int dst_slot) {
+// its joint's interval into the accumulator of `dst_slot` (reference twin).
+void reference_sweep_link(const RobotModel& model, RobotData& d, int link, int dst_slot) {
   const Stage s = make_stage(model, d, link);
   Sweeper sw(d);
   sw.set_stage(s);
@@ -217,21 +220,136 @@ void sweep_link(const RobotModel& model, RobotData& d, int link, int dst_slot) {
   robot_internal::clear_box(d.hits, sw.box());
 }
 
-}  // namespace
+// The fast sweep. Each point is sampled at its own count of equal steps (its arc at most
+// a quarter cell per step, the rotation advanced by a recurrence), and a boundary cell of
+// the children's solid that the motion carries into the solid's interior is sampled only
+// over the first (or last) step of the range: the rest of its path lies inside the swept
+// set (see robot_internal::classify_shortcut), whose boundary stays covered, and the
+// cavity fill recovers the inside.
+constexpr int kLadder = 48;  // shortcut steps width / 2^j, j = 1..kLadder-1
 
-void swept_zone(const RobotModel& model, std::span<const double> q, std::span<const double> qd,
-                double horizon_s, RobotData& data, BitGrid& out) {
+void sweep_link(const RobotModel& model, RobotData& d, int link, int dst_slot) {
+  using namespace robot_internal;
+  const Stage st = make_stage(model, d, link);
+  SweepMotion m;
+  m.prismatic = st.prismatic, m.u = st.u, m.a = st.a, m.d0 = st.d0, m.width = st.width;
+  const GridGeometry& g = d.model_geometry;
+  const double c = g.voxel_size_m();
+  const Pose3d& T = d.T_world_link[size_t(link)];
+  // The step of the reference (a quarter cell), the same error budget: every input point
+  // stands for a ball of radius c sqrt(3)/2, every path point is within c/8 of a sample,
+  // and a sample's cell dilated by 26 neighbours holds its ball (0.991 c < c).
+  m.step_m = st.step_m;
+  SampleMarker mk(d.hits);
+  const double cos_d0 = std::cos(m.d0), sin_d0 = std::sin(m.d0);
+  const uint64_t stamp = ++d.arc_step_stage;
+  // A point's whole range in n equal steps (cos/sin of the step cached per n).
+  auto sweep_full = [&](const ArcFrame& f) {
+    const int n = arc_steps(m, f, m.width);
+    const double step = n ? m.width / n : 0.0;
+    double cs = 1.0, ss = 0.0;
+    if (!m.prismatic && n) {
+      if (size_t(n) < d.arc_step.size()) {
+        if (d.arc_step_stamp[size_t(n)] != stamp) {
+          d.arc_step[size_t(n)] = {std::cos(step), std::sin(step)};
+          d.arc_step_stamp[size_t(n)] = stamp;
+        }
+        cs = d.arc_step[size_t(n)][0], ss = d.arc_step[size_t(n)][1];
+      } else {
+        cs = std::cos(step), ss = std::sin(step);
+      }
+    }
+    sample_arc(m, f, cos_d0, sin_d0, cs, ss, m.d0, step, n, mk);
+  };
+  const VoxelModel& vm = model.links()[size_t(link)].voxels;
+  for (int i = 0; i < vm.shell_count; ++i) sweep_full(arc_frame(m, g, T * vm.points_m[size_t(i)].cast<double>()));
+  for (size_t t = 0; t < model.tools().size(); ++t)
+    if (d.tool_attached[t] && model.tools()[t].link == link) {
+      const VoxelModel& tv = model.tools()[t].voxels;
+      for (int i = 0; i < tv.shell_count; ++i) sweep_full(arc_frame(m, g, T * tv.points_m[size_t(i)].cast<double>()));
+    }
+  const int src = d.slot_of_link[size_t(link)];
+  if (link != 0 && src >= 0) {
+    BitGrid& acc = d.slots[size_t(src)];
+    Box& box = d.slot_box[size_t(src)];
+    box = expand(box, 1, g);
+    fill_cavities(acc, box, d.tmp);
+    clear_box(d.tmp, box);
+    const Vec3d o = g.origin_m() + Vec3d::Constant(0.5 * c);
+    // Shortcut steps: delta_j = width / 2^j, with its first and last sub-range samples.
+    struct Level {
+      ShortcutStep step;
+      double cos_delta = 1, sin_delta = 0, cos_back = 1, sin_back = 0;
+      bool ready = false;
+    };
+    std::array<Level, kLadder> levels;
+    auto level = [&](int j) -> const Level& {
+      Level& l = levels[size_t(j)];
+      if (!l.ready) {
+        const double delta = std::ldexp(m.width, -j);
+        l.step = make_shortcut_step(m, delta);
+        l.cos_delta = std::cos(delta), l.sin_delta = std::sin(delta);
+        l.cos_back = std::cos(m.d0 + m.width - delta), l.sin_back = std::sin(m.d0 + m.width - delta);
+        l.ready = true;
+      }
+      return l;
+    };
+    int64_t boundary = 0, shortcuts = 0;
+    for_each_boundary(acc, box, [&](int x, int y, int z) {
+      ++boundary;
+      const Vec3d p = o + c * Vec3d(double(x), double(y), double(z));
+      const ArcFrame f = arc_frame(m, g, p);
+      // Smallest j with delta_j * r <= step: one step covers the shortcut's sub-range.
+      const double ratio = (m.prismatic ? m.width : m.width * f.r_m) / m.step_m;
+      if (ratio > 1.0) {
+        int e = 0;
+        const double mant = std::frexp(ratio, &e);  // ratio = mant 2^e, mant in [0.5, 1)
+        const int j = std::max(1, mant > 0.5 ? e : e - 1);  // ceil(log2(ratio))
+        if (j < kLadder) {
+          const Level& l = level(j);
+          const Shortcut sc = classify_shortcut(m, l.step, c, (p - m.a) / c, empty_neighbours(acc, x, y, z));
+          if (sc != Shortcut::none) {
+            ++shortcuts;
+            const double delta = l.step.delta;
+            if (sc == Shortcut::forward)
+              sample_arc(m, f, cos_d0, sin_d0, l.cos_delta, l.sin_delta, m.d0, delta, 1, mk);
+            else
+              sample_arc(m, f, l.cos_back, l.sin_back, l.cos_delta, l.sin_delta, m.d0 + m.width - delta, delta, 1, mk);
+            return;
+          }
+        }
+      }
+      sweep_full(f);
+    });
+    d.sweep_boundary_cells += boundary;
+    d.sweep_shortcut_cells += shortcuts;
+    clear_box(acc, box);
+    box = empty_box();
+  }
+  d.sweep_outside += mk.outside();
+  d.sweep_samples += mk.samples();
+  const Box written = dilate26_or(d.hits, mk.box(), d.tmp, d.slots[size_t(dst_slot)]);
+  unite(d.slot_box[size_t(dst_slot)], written);
+  clear_box(d.hits, mk.box());
+}
+
+template <class SweepLink>
+void swept_zone_with(const RobotModel& model, std::span<const double> q, std::span<const double> qd, double horizon_s,
+                     RobotData& data, BitGrid& out, SweepLink&& sweep) {
   forward_kinematics(model, q, data);
   joint_intervals(model, q, qd, horizon_s, data);
   data.sweep_outside = 0;
+  data.sweep_samples = 0;
+  data.sweep_boundary_cells = 0;
+  data.sweep_shortcut_cells = 0;
   for (size_t s = 0; s < data.slots.size(); ++s) {
     robot_internal::clear_box(data.slots[s], data.slot_box[s]);
     data.slot_box[s] = robot_internal::empty_box();
   }
   const int n = int(model.links().size());
-  for (int k = n - 1; k >= 1; --k) sweep_link(model, data, k, data.slot_of_link[size_t(model.links()[size_t(k)].parent)]);
+  for (int k = n - 1; k >= 1; --k) sweep(model, data, k, data.slot_of_link[size_t(model.links()[size_t(k)].parent)]);
   const int root = data.slot_of_link[0];
-  sweep_link(model, data, 0, root);
+  sweep(model, data, 0, root);
   // Coarsen to fused voxels, fill enclosed cavities (the sweeps carry only shells), and
   // copy into the workcell grid.
   BitGrid& coarse = data.coarse;
@@ -258,6 +376,18 @@ void swept_zone(const RobotModel& model, std::span<const double> q, std::span<co
       }
     }
   }
+}
+
+}  // namespace
+
+void swept_zone(const RobotModel& model, std::span<const double> q, std::span<const double> qd, double horizon_s,
+                RobotData& data, BitGrid& out) {
+  swept_zone_with(model, q, qd, horizon_s, data, out, sweep_link);
+}
+
+void reference_swept_zone(const RobotModel& model, std::span<const double> q, std::span<const double> qd,
+                          double horizon_s, RobotData& data, BitGrid& out) {
+  swept_zone_with(model, q, qd, horizon_s, data, out, reference_sweep_link);
 }
 
 void danger_zone(const RobotModel& model, const TimingConfig& timing, std::span<const double> q,

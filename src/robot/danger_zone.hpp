@@ -26,10 +26,18 @@ void joint_intervals(const RobotModel& model, std::span<const double> q,
 // (samples dense enough that no point moves more than a quarter model cell between
 // samples, each sample dilated by the exact error bound), converted back to points for
 // the parent, and so on to the root; the result is coarsened to the fused grid and its
-// enclosed cavities filled. Clears and writes `out` (fused grid geometry). Conservative:
+// enclosed cavities filled. Boundary cells of the children's solid that the motion carries
+// into the solid's interior are sampled over one step only (their later path lies inside
+// the swept set, whose boundary stays covered; the cavity fill recovers the inside). Clears and writes `out` (fused grid geometry). Conservative:
 // the posed occupancy of every admissible trajectory stays inside. Allocation-free.
 void swept_zone(const RobotModel& model, std::span<const double> q, std::span<const double> qd,
                 double horizon_s, RobotData& data, BitGrid& out);
+
+// Reference twin of swept_zone (the previous, simpler sweep): one rotation per stage
+// sample shared by all points, each point using every k-th sample by its lever arm, every
+// shell / boundary cell sampled over the whole range. Same conservative guarantee, slower.
+void reference_swept_zone(const RobotModel& model, std::span<const double> q, std::span<const double> qd,
+                          double horizon_s, RobotData& data, BitGrid& out);
 
 // Danger zone: horizon timing.danger_horizon_s(); warning zone: timing.warning_horizon_s().
 void danger_zone(const RobotModel& model, const TimingConfig& timing, std::span<const double> q,

@@ -73,6 +73,8 @@ RobotData::RobotData(const RobotModel& model)
     return t;
   }();
   sample_T.resize(size_t(std::ceil(std::max(turns, travel) / step)) + 8);
+  arc_step.resize(sample_T.size());
+  arc_step_stamp.assign(sample_T.size(), 0);
 }
 
 void forward_kinematics(const RobotModel& model, std::span<const double> q, RobotData& data) {

@@ -39,8 +39,14 @@ struct RobotData {
   BitGrid tmp;                                // model res: dilation scratch
   BitGrid coarse;                             // fused res: zone before the cavity fill
   BitGrid outside;                            // fused res: flood-fill scratch
-  std::vector<Eigen::Matrix<float, 3, 4>> sample_T;  // per sample: world -> model cells
+  std::vector<Eigen::Matrix<float, 3, 4>> sample_T;  // reference sweep, per sample: world -> model cells
+  std::vector<std::array<double, 2>> arc_step;       // fast sweep, per step count n: cos, sin of width / n
+  std::vector<uint64_t> arc_step_stamp;              // the stage that filled arc_step[n]
+  uint64_t arc_step_stage = 0;
   int64_t sweep_outside = 0;                  // samples that fell outside the grid (a bug if > 0)
+  int64_t sweep_samples = 0;                  // fast sweep, last zone: samples taken
+  int64_t sweep_boundary_cells = 0;           // fast sweep, last zone: children's boundary cells swept
+  int64_t sweep_shortcut_cells = 0;           // ... of which sampled over one step only (interior shortcut)
 };
 
 // Fills data.T_world_link (world includes the model's base pose) and data.joint_q.

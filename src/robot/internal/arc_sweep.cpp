@@ -1,0 +1,204 @@
+#include "robot/internal/arc_sweep.hpp"
+
+#include <cmath>
+
+namespace cellguard::robot_internal {
+
+SampleMarker::SampleMarker(BitGrid& grid)
+    : words_(grid.words()), wpr_(grid.words_per_row()), ny_i_(grid.geometry().ny()),
+      nx_(grid.geometry().nx()), ny_(grid.geometry().ny()), nz_(grid.geometry().nz()) {}
+
+ArcFrame arc_frame(const SweepMotion& m, const GridGeometry& g, const Vec3d& p) {
+  const double inv_c = 1.0 / g.voxel_size_m();
+  ArcFrame f;
+  if (m.prismatic) {
+    f.F0 = (p - g.origin_m()) * inv_c;
+    f.E1 = m.u * inv_c;
+    f.E2 = Vec3d::Zero();
+    return f;
+  }
+  // R(phi) (p - a) = h u + cos(phi) w_r + sin(phi) u x w_r, w_r: the part normal to u.
+  const Vec3d w = p - m.a;
+  const double h = w.dot(m.u);
+  const Vec3d wr = w - h * m.u;
+  f.r_m = wr.norm();
+  f.F0 = (m.a + h * m.u - g.origin_m()) * inv_c;
+  f.E1 = wr * inv_c;
+  f.E2 = m.u.cross(wr) * inv_c;
+  return f;
+}
+
+int arc_steps(const SweepMotion& m, const ArcFrame& f, double range) {
+  const double travel = m.prismatic ? range : range * f.r_m;
+  return travel > 0 ? int(std::ceil(travel / m.step_m)) : 0;
+}
+
+void sample_arc(const SweepMotion& m, const ArcFrame& f, double cos_lo, double sin_lo, double cos_step,
+                double sin_step, double lo, double step, int n, SampleMarker& out) {
+  const double F0x = f.F0.x(), F0y = f.F0.y(), F0z = f.F0.z();
+  const double E1x = f.E1.x(), E1y = f.E1.y(), E1z = f.E1.z();
+  if (m.prismatic) {
+    out.mark_path(n, [&](int i) {
+      const double t = lo + step * i;
+      return std::array<double, 3>{F0x + t * E1x, F0y + t * E1y, F0z + t * E1z};
+    });
+    return;
+  }
+  out.mark_rotation(f, cos_lo, sin_lo, cos_step, sin_step, n);
+}
+
+namespace {
+using v4f = float __attribute__((vector_size(16)));
+using v4i = int __attribute__((vector_size(16)));
+}  // namespace
+
+void SampleMarker::mark_rotation(const ArcFrame& f, double cos_lo, double sin_lo, double cos_step, double sin_step,
+                                 int n) {
+  const v4f F0 = {float(f.F0.x()), float(f.F0.y()), float(f.F0.z()), 0.f};
+  const v4f E1 = {float(f.E1.x()), float(f.E1.y()), float(f.E1.z()), 0.f};
+  const v4f E2 = {float(f.E2.x()), float(f.E2.y()), float(f.E2.z()), 0.f};
+  const v4f dims = {float(nx_), float(ny_), float(nz_), 1.f};
+  const v4f zero = {0.f, 0.f, 0.f, 0.f};
+  v4i lo = {state_.lo[0], state_.lo[1], state_.lo[2], 0}, hi = {state_.hi[0], state_.hi[1], state_.hi[2], 0};
+  int64_t outside = 0;
+  uint64_t* const words = words_;
+  const int64_t wpr = wpr_, ny = ny_i_;
+  double C = cos_lo, S = sin_lo;
+  for (int i = 0; i <= n; ++i) {
+    const v4f p = F0 + float(C) * E1 + float(S) * E2;
+    const double Cn = C * cos_step - S * sin_step;
+    S = S * cos_step + C * sin_step;
+    C = Cn;
+    const v4i in = (p >= zero) & (p < dims);
+    if (!(in[0] & in[1] & in[2])) {
+      ++outside;  // cannot happen: the sweep grid holds the robot's reach (tests check)
+      continue;
+    }
+    const v4i v = __builtin_convertvector(p, v4i);  // truncation == floor for p >= 0
+    words[(int64_t(v[1]) + ny * v[2]) * wpr + (v[0] >> 6)] |= 1ull << (v[0] & 63);
+    lo = lo < v ? lo : v;
+    hi = hi > v ? hi : v;
+  }
+  state_.samples += n + 1;
+  state_.outside += outside;
+  for (int a = 0; a < 3; ++a) state_.lo[size_t(a)] = lo[a], state_.hi[size_t(a)] = hi[a];
+  state_.last_word = -1;
+}
+
+void reference_sample_arc(const SweepMotion& m, const GridGeometry& g, const Vec3d& p, double lo, double hi, int n,
+                          SampleMarker& out) {
+  for (int i = 0; i <= n; ++i) {
+    const double th = n ? lo + (hi - lo) * i / n : lo;
+    Vec3d q = p + m.u * th;
+    if (!m.prismatic) q = m.a + Eigen::AngleAxisd(th, m.u) * (p - m.a);
+    const Vec3d f = (q - g.origin_m()) / g.voxel_size_m();
+    out.mark(f.x(), f.y(), f.z());
+  }
+}
+
+ShortcutStep make_shortcut_step(const SweepMotion& m, double delta) {
+  ShortcutStep s;
+  s.delta = delta;
+  if (m.prismatic) return s;
+  s.R = Eigen::AngleAxisd(delta, m.u).toRotationMatrix();
+  for (int a = 0; a < 3; ++a) {
+    s.half_fwd[a] = 0.5 * s.R.row(a).cwiseAbs().sum();
+    s.half_bwd[a] = 0.5 * s.R.col(a).cwiseAbs().sum();  // rows of R^T
+  }
+  return s;
+}
+
+uint32_t empty_neighbours(const BitGrid& grid, int x, int y, int z) {
+  const GridGeometry& g = grid.geometry();
+  uint32_t set = 0;
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy) {
+      const int Y = y + dy, Z = z + dz;
+      if (!(unsigned(Y) < unsigned(g.ny()) && unsigned(Z) < unsigned(g.nz()))) continue;
+      const uint64_t* r = grid.row(Y, Z);
+      const int shift = 3 * ((dy + 1) + 3 * (dz + 1));
+      if (x >= 1 && x + 1 < g.nx() && ((x - 1) & 63) <= 61) {  // the three bits share a word
+        set |= uint32_t((r[(x - 1) >> 6] >> ((x - 1) & 63)) & 7u) << shift;
+        continue;
+      }
+      for (int dx = -1; dx <= 1; ++dx) {
+        const int X = x + dx;
+        if (unsigned(X) < unsigned(g.nx()) && ((r[X >> 6] >> (X & 63)) & 1u)) set |= 1u << (shift + dx + 1);
+      }
+    }
+  return ~set & ((1u << 27) - 1);
+}
+
+namespace {
+
+// For each 6-bit mask of separated sides (bit 2a: the moved cube lies strictly above
+// the cell's lower face on axis a, bit 2a+1: strictly below its upper face), the block
+// offsets whose closed cell the moved cube may still touch.
+struct BlockedTable {
+  std::array<uint32_t, 64> blocked{};
+  BlockedTable() {
+    for (int mask = 0; mask < 64; ++mask)
+      for (int o = 0; o < 27; ++o) {
+        const int off[3] = {o % 3 - 1, (o / 3) % 3 - 1, o / 9 - 1};
+        bool separated = false;
+        for (int a = 0; a < 3; ++a)
+          separated |= (off[a] == -1 && (mask >> (2 * a) & 1)) || (off[a] == 1 && (mask >> (2 * a + 1) & 1));
+        if (!separated) blocked[size_t(mask)] |= 1u << o;
+      }
+  }
+};
+
+bool moved_cube_inside(const Vec3d& disp, const Vec3d& half, uint32_t empty27) {
+  static const BlockedTable table;
+  constexpr double kMargin = 1e-6;  // cells
+  int mask = 0;
+  for (int a = 0; a < 3; ++a) {
+    const double lo = 0.5 + disp[a] - half[a], hi = 0.5 + disp[a] + half[a];
+    if (!(lo > -1.0 + kMargin && hi < 2.0 - kMargin)) return false;  // leaves the block
+    if (lo > kMargin) mask |= 1 << (2 * a);
+    if (hi < 1.0 - kMargin) mask |= 1 << (2 * a + 1);
+  }
+  return (empty27 & table.blocked[size_t(mask)]) == 0;
+}
+
+}  // namespace
+
+Shortcut classify_shortcut(const SweepMotion& m, const ShortcutStep& s, double cell_m, const Vec3d& w_cells,
+                           uint32_t empty27) {
+  if (m.prismatic) {
+    const Vec3d d = m.u * (s.delta / cell_m);
+    if (moved_cube_inside(d, s.half_fwd, empty27)) return Shortcut::forward;
+    if (moved_cube_inside(-d, s.half_bwd, empty27)) return Shortcut::backward;
+    return Shortcut::none;
+  }
+  if (moved_cube_inside(s.R * w_cells - w_cells, s.half_fwd, empty27)) return Shortcut::forward;
+  if (moved_cube_inside(s.R.transpose() * w_cells - w_cells, s.half_bwd, empty27)) return Shortcut::backward;
+  return Shortcut::none;
+}
+
+bool reference_shortcut_holds(const SweepMotion& m, double delta, const GridGeometry& g, const BitGrid& grid, int x,
+                              int y, int z, Shortcut dir) {
+  if (dir == Shortcut::none) return true;
+  const double c = g.voxel_size_m(), d = dir == Shortcut::forward ? delta : -delta;
+  const Vec3d lo = g.min_corner_of({x, y, z});
+  constexpr int kN = 9;
+  constexpr double kTol = 1e-7;  // cells
+  for (int k = 0; k < kN * kN * kN; ++k) {
+    const Vec3d t(double(k % kN) / (kN - 1), double((k / kN) % kN) / (kN - 1), double(k / (kN * kN)) / (kN - 1));
+    const Vec3d p = lo + c * t;
+    const Vec3d q = m.prismatic ? Vec3d(p + m.u * d) : Vec3d(m.a + Eigen::AngleAxisd(d, m.u) * (p - m.a));
+    const Vec3d f = (q - lo) / c;  // Q's own cell coordinates
+    // Every cell whose closure comes within kTol of f must be set.
+    int rng[3][2];
+    for (int a = 0; a < 3; ++a) rng[a][0] = int(std::floor(f[a] - kTol)), rng[a][1] = int(std::floor(f[a] + kTol));
+    for (int cz = rng[2][0]; cz <= rng[2][1]; ++cz)
+      for (int cy = rng[1][0]; cy <= rng[1][1]; ++cy)
+        for (int cx = rng[0][0]; cx <= rng[0][1]; ++cx) {
+          const Vec3i v(x + cx, y + cy, z + cz);
+          if (!grid.geometry().contains(v) || !grid.test(v.x(), v.y(), v.z())) return false;
+        }
+  }
+  return true;
+}
+
+}  // namespace cellguard::robot_internal

@@ -1,0 +1,140 @@
+#pragma once
+// Kernels of one sweep stage (robot-internal): sampling a point's arc into a bit grid of
+// model cells, and the interior shortcut for cells of a solid set. Each has a simple
+// reference twin that the tests compare against.
+#include <algorithm>
+#include <array>
+#include <cstdint>
+
+#include "core/bit_grid.hpp"
+#include "robot/internal/bit_ops.hpp"
+
+namespace cellguard::robot_internal {
+
+// The motion of one stage: rotation about (or translation along) a fixed world axis over
+// [d0, d0 + width], relative to the current pose.
+struct SweepMotion {
+  bool prismatic = false;
+  Vec3d u = Vec3d::UnitZ();  // world axis (unit)
+  Vec3d a = Vec3d::Zero();   // world point on the axis
+  double d0 = 0, width = 0;  // rad or m
+  double step_m = 0;         // largest allowed motion of a point between two samples
+};
+
+// A point's motion in cell units: f(phi) = F0 + cos(phi) E1 + sin(phi) E2 (revolute), or
+// F0 + phi E1 (prismatic). r_m: the point's distance from the axis.
+struct ArcFrame {
+  Vec3d F0, E1, E2;
+  double r_m = 0;
+};
+
+
+// Sets the bit of the model cell of each sample (consecutive samples in the same cell set
+// it once) and keeps the box of the cells set and the number of samples outside the grid.
+class SampleMarker {
+ public:
+  explicit SampleMarker(BitGrid& grid);
+  // f: position in cell units from the grid origin.
+  void mark(double fx, double fy, double fz) {
+    State st = state_;
+    st.mark(*this, fx, fy, fz);
+    state_ = st;
+  }
+  // Marks f(i), i = 0..n, with the marker's state held in locals (the grid's words could
+  // alias members, which would keep them in memory).
+  template <class F>
+  void mark_path(int n, F&& f) {
+    State st = state_;
+    for (int i = 0; i <= n; ++i) {
+      const auto p = f(i);
+      st.mark(*this, p[0], p[1], p[2]);
+    }
+    state_ = st;
+  }
+  // The revolute path F0 + C_i E1 + S_i E2, (C_i, S_i) = (cos, sin)(lo + i step) by a
+  // double recurrence, positions in single precision 4-lane vectors (rounding below
+  // 1e-4 cells for grids up to 2^12 cells a side, inside the sweep's 0.009-cell slack).
+  void mark_rotation(const ArcFrame& f, double cos_lo, double sin_lo, double cos_step, double sin_step, int n);
+  Box box() const {
+    if (state_.hi[0] < state_.lo[0]) return empty_box();
+    return {state_.lo[0], state_.lo[1], state_.lo[2], state_.hi[0], state_.hi[1], state_.hi[2]};
+  }
+  int64_t samples() const { return state_.samples; }
+  int64_t outside() const { return state_.outside; }
+
+ private:
+  struct State {
+    int64_t samples = 0, outside = 0;
+    int64_t last_word = -1;
+    uint64_t last_bit = 0;
+    std::array<int, 3> lo{INT32_MAX, INT32_MAX, INT32_MAX}, hi{INT32_MIN, INT32_MIN, INT32_MIN};
+    void mark(const SampleMarker& m, double fx, double fy, double fz) {
+      ++samples;
+      if (!(fx >= 0.0 && fy >= 0.0 && fz >= 0.0 && fx < m.nx_ && fy < m.ny_ && fz < m.nz_)) {
+        ++outside;  // cannot happen: the sweep grid holds the robot's reach (tests check)
+        return;
+      }
+      const int x = int(fx), y = int(fy), z = int(fz);  // truncation == floor for f >= 0
+      const int64_t w = (int64_t(y) + int64_t(m.ny_i_) * z) * m.wpr_ + (x >> 6);
+      const uint64_t bit = 1ull << (x & 63);
+      if (w == last_word && bit == last_bit) return;  // same cell as the previous sample
+      last_word = w, last_bit = bit;
+      m.words_[w] |= bit;
+      lo[0] = std::min(lo[0], x), lo[1] = std::min(lo[1], y), lo[2] = std::min(lo[2], z);
+      hi[0] = std::max(hi[0], x), hi[1] = std::max(hi[1], y), hi[2] = std::max(hi[2], z);
+    }
+  };
+  uint64_t* words_;
+  int64_t wpr_;
+  int ny_i_;
+  double nx_, ny_, nz_;
+  State state_;
+};
+
+ArcFrame arc_frame(const SweepMotion& m, const GridGeometry& g, const Vec3d& p_world);
+
+// Number of equal steps over a range of `range` (rad or m) such that the point moves at
+// most m.step_m between samples: ceil(range * r / step) (prismatic: ceil(range / step)).
+int arc_steps(const SweepMotion& m, const ArcFrame& f, double range);
+
+// Samples f at lo + i * (hi - lo) / n, i = 0..n, into `out` (the rotation advances by a
+// recurrence: cos/sin of lo and of the step are passed in). Consecutive samples are at
+// most m.step_m apart along the path, so every path point is within step/2 of a sample.
+void sample_arc(const SweepMotion& m, const ArcFrame& f, double cos_lo, double sin_lo, double cos_step,
+                double sin_step, double lo, double step, int n, SampleMarker& out);
+// Reference twin: each sample from its own rotation matrix (Eigen::AngleAxis) applied to p.
+void reference_sample_arc(const SweepMotion& m, const GridGeometry& g, const Vec3d& p_world, double lo,
+                          double hi, int n, SampleMarker& out);
+
+// Interior shortcut. Let A be a solid set of closed model cells and Q a cell of A. If the
+// motion by delta (> 0 forwards, < 0 backwards) carries Q into the interior of A, then for
+// every angle theta of the stage with theta - delta also in the stage's range, the image
+// of Q at theta lies in the interior of the swept set, so it is no part of the swept
+// set's boundary. Q then needs sampling only over [d0, d0 + delta] (forwards) or
+// [d0 + width - |delta|, d0 + width] (backwards); the boundary of the swept set stays
+// covered, and the cavity fill recovers the rest. Test used: the bounding box of the
+// moved cube (8 corners through R(delta), exact up to rounding, margin 1e-6 cells) is
+// inside the open 3x3x3 block around Q and disjoint from every empty neighbour's closed
+// cell.
+struct ShortcutStep {
+  double delta = 0;             // rad (revolute) or m (prismatic), > 0
+  Eigen::Matrix3d R = Eigen::Matrix3d::Identity();  // rotation by +delta (identity if prismatic)
+  Vec3d half_fwd = Vec3d::Constant(0.5), half_bwd = Vec3d::Constant(0.5);  // box half-extent of the moved cube, cells
+};
+ShortcutStep make_shortcut_step(const SweepMotion& m, double delta);
+
+// Bit (ox+1) + 3 (oy+1) + 9 (oz+1) set for each empty cell of the 3x3x3 block around
+// (x, y, z) (cells outside the grid count as empty).
+uint32_t empty_neighbours(const BitGrid& grid, int x, int y, int z);
+
+enum class Shortcut { none, forward, backward };
+// w_cells: the cell centre minus the axis point, in cells.
+Shortcut classify_shortcut(const SweepMotion& m, const ShortcutStep& s, double cell_m, const Vec3d& w_cells,
+                           uint32_t empty27);
+// Reference twin: 9^3 points of the cube (corners, edges, faces, inside) moved by exact
+// rotations; each must lie at least 1e-7 cells inside the union of the set cells of the
+// block. Returns whether `dir` (forward/backward) holds.
+bool reference_shortcut_holds(const SweepMotion& m, double delta, const GridGeometry& g, const BitGrid& grid,
+                              int x, int y, int z, Shortcut dir);
+
+}  // namespace cellguard::robot_internal

@@ -1,0 +1,204 @@
+// The fast sweep's kernels against their reference twins and against the geometry they
+// must cover: the arc sampler and its step, the interior shortcut, and the whole zone.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "robot/danger_zone.hpp"
+#include "robot/internal/arc_sweep.hpp"
+#include "robot/occupancy.hpp"
+#include "robot_test_util.hpp"
+
+namespace cellguard::robot_internal {
+namespace {
+
+constexpr double kCell = 0.025;
+
+GridGeometry test_geometry() { return GridGeometry(Vec3d::Constant(-1.0), Vec3d::Constant(1.0), kCell); }
+
+SweepMotion random_motion(std::mt19937& rng, bool prismatic) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  SweepMotion m;
+  m.prismatic = prismatic;
+  m.u = Vec3d(u(rng), u(rng), u(rng)).normalized();
+  if (u(rng) > 0.5) m.u = Vec3d::UnitZ();  // grid-aligned axes too
+  m.a = 0.2 * Vec3d(u(rng), u(rng), u(rng));
+  m.width = prismatic ? 0.05 + 0.2 * (u(rng) + 1) : 0.05 + 0.8 * (u(rng) + 1);
+  m.d0 = -m.width * 0.5 * (u(rng) + 1);
+  return m;
+}
+
+// The recurrence sampler marks the cells of the reference's samples (each from its own
+// rotation matrix); single-precision positions may flip a cell at a boundary, so the two
+// must agree on all but a tiny share, and each differing cell touches a common one.
+TEST(ArcSweep, FastSamplerMatchesReferenceTwin) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const GridGeometry g = test_geometry();
+  int64_t cells = 0, differing = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    SweepMotion m = random_motion(rng, trial % 10 == 0);
+    m.step_m = 0.25 * kCell + 0.7 * kCell * (u(rng) + 1) * 0.5;
+    const Vec3d p = 0.5 * Vec3d(u(rng), u(rng), u(rng));
+    const ArcFrame f = arc_frame(m, g, p);
+    const int n = arc_steps(m, f, m.width);
+    const double step = n ? m.width / n : 0.0;
+    BitGrid fast(g), ref(g);
+    SampleMarker mf(fast), mr(ref);
+    sample_arc(m, f, std::cos(m.d0), std::sin(m.d0), std::cos(step), std::sin(step), m.d0, step, n, mf);
+    reference_sample_arc(m, g, p, m.d0, m.d0 + m.width, n, mr);
+    ASSERT_EQ(mf.samples(), mr.samples());
+    EXPECT_EQ(mf.outside(), 0);
+    cells += ref.count();
+    const int64_t d = fast.count() + ref.count() - 2 * fast.count_and(ref);
+    differing += d;
+    if (d) {
+      BitGrid tmp(g), near(g);
+      Box b = empty_box();
+      fast.for_each_set([&](int x, int y, int z) { grow(b, x, y, z); });
+      dilate26_or(fast, b, tmp, near);
+      EXPECT_EQ(near.count_and(ref), ref.count()) << trial;
+    }
+  }
+  std::printf("arc sampler: %lld reference cells, %lld differing\n", (long long)cells, (long long)differing);
+  EXPECT_LE(differing, cells / 1000);
+}
+
+// The property the quarter-cell step is chosen for: the samples' cells dilated by 26
+// neighbours hold the axis-aligned box of half-width c sqrt(3)/2 + 20 um (what posed
+// occupancy marks around a cloud point) around every point of the path. Checked on 5^3
+// points of the box at 600 angles; a step 2.5 times as large must fail somewhere.
+int64_t missed_box_points(const SweepMotion& m, const Vec3d& centre, double step_m) {
+  const GridGeometry g = test_geometry();
+  SweepMotion ms = m;
+  ms.step_m = step_m;
+  const ArcFrame f = arc_frame(ms, g, centre);
+  const int n = arc_steps(ms, f, ms.width);
+  const double step = n ? ms.width / n : 0.0;
+  BitGrid hits(g), tmp(g), covered(g);
+  SampleMarker mk(hits);
+  sample_arc(ms, f, std::cos(ms.d0), std::sin(ms.d0), std::cos(step), std::sin(step), ms.d0, step, n, mk);
+  dilate26_or(hits, mk.box(), tmp, covered);
+  const double half = 0.8660254037844386 * kCell + 2e-5;
+  int64_t missed = 0;
+  constexpr int kA = 600, kP = 5;
+  for (int i = 0; i <= kA; ++i) {
+    const double th = ms.d0 + ms.width * i / kA;
+    const Vec3d x = ms.prismatic ? Vec3d(centre + ms.u * th) : Vec3d(ms.a + Eigen::AngleAxisd(th, ms.u) * (centre - ms.a));
+    for (int k = 0; k < kP * kP * kP; ++k) {
+      const Vec3d t = Vec3d(k % kP, (k / kP) % kP, k / (kP * kP)) * (2.0 / (kP - 1)) - Vec3d::Ones();
+      const Vec3i v = g.voxel_of(x + half * t);
+      missed += !(g.contains(v) && covered.test(v.x(), v.y(), v.z()));
+    }
+  }
+  return missed;
+}
+
+TEST(ArcSweep, QuarterCellStepCoversTheBoxAlongThePath) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int64_t missed = 0, missed_coarse = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const SweepMotion m = random_motion(rng, trial % 8 == 0);
+    const Vec3d centre = 0.4 * Vec3d(u(rng), u(rng), u(rng));
+    missed += missed_box_points(m, centre, 0.25 * kCell);
+    missed_coarse += missed_box_points(m, centre, 2.5 * 0.25 * kCell);
+  }
+  EXPECT_EQ(missed, 0);
+  EXPECT_GT(missed_coarse, 0);  // the check can fail
+}
+
+// Every cell the fast classifier lets stop early passes the brute-force twin (9^3 points
+// of the cube moved by the exact rotation lie inside the set), on random solid blobs.
+TEST(ArcSweep, ShortcutClassifierImpliesReference) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const GridGeometry g(Vec3d::Constant(-0.5), Vec3d::Constant(0.5), kCell);
+  int64_t checked = 0, shortcuts = 0;
+  for (int trial = 0; trial < 12; ++trial) {
+    BitGrid solid(g), scratch(g);
+    for (int b = 0; b < 4; ++b) {  // union of random boxes and balls
+      const Vec3d c = 0.15 * Vec3d(u(rng), u(rng), u(rng));
+      const Vec3d h = Vec3d(0.03 + 0.1 * (u(rng) + 1), 0.03 + 0.1 * (u(rng) + 1), 0.03 + 0.1 * (u(rng) + 1));
+      const bool ball = b % 2;
+      for (int z = 0; z < g.nz(); ++z)
+        for (int y = 0; y < g.ny(); ++y)
+          for (int x = 0; x < g.nx(); ++x) {
+            const Vec3d d = (g.center_of({x, y, z}) - c).cwiseQuotient(h);
+            if (ball ? d.norm() <= 1 : d.cwiseAbs().maxCoeff() <= 1) solid.set(x, y, z);
+          }
+    }
+    Box box = {1, 1, 1, g.nx() - 2, g.ny() - 2, g.nz() - 2};
+    fill_cavities(solid, box, scratch);
+    SweepMotion m = random_motion(rng, trial % 4 == 0);
+    m.step_m = 0.25 * kCell;
+    for_each_boundary(solid, box, [&](int x, int y, int z) {
+      const Vec3d p = g.center_of({x, y, z});
+      const ArcFrame f = arc_frame(m, g, p);
+      const double ratio = (m.prismatic ? m.width : m.width * f.r_m) / m.step_m;
+      if (ratio <= 1.0) return;
+      const int j = std::max(1, int(std::ceil(std::log2(ratio))));
+      const double delta = std::ldexp(m.width, -j);
+      const ShortcutStep s = make_shortcut_step(m, delta);
+      const Shortcut sc = classify_shortcut(m, s, kCell, (p - m.a) / kCell, empty_neighbours(solid, x, y, z));
+      ++checked;
+      if (sc == Shortcut::none) return;
+      ++shortcuts;
+      EXPECT_TRUE(reference_shortcut_holds(m, delta, g, solid, x, y, z, sc)) << trial << " " << x << " " << y << " " << z;
+    });
+  }
+  std::printf("shortcut: %lld boundary cells, %lld stop early\n", (long long)checked, (long long)shortcuts);
+  EXPECT_GT(shortcuts, checked / 5);
+}
+
+}  // namespace
+}  // namespace cellguard::robot_internal
+
+namespace cellguard {
+namespace {
+
+// The whole zone on the six robots: every configuration in the box of joint intervals
+// (its corners and random inner points) is posed inside the fast zone; the fast zone is
+// compared with its reference twin (the previous sweep) and the counts reported.
+TEST(DangerZone, FastZoneHoldsTheIntervalBoxAndMatchesReferenceTwin) {
+  std::mt19937 rng(77);
+  for (const auto& name : test::robot_names()) {
+    const RobotModel& m = test::cached_model(name);
+    RobotData d(m);
+    BitGrid fast(m.fused_grid()), ref(m.fused_grid()), posed(m.fused_grid());
+    int64_t escaped = 0, fast_voxels = 0, ref_voxels = 0, only_fast = 0, only_ref = 0;
+    for (int state = 0; state < 3; ++state) {
+      std::vector<double> q = test::random_q(m, rng), qd(size_t(m.dof()));
+      std::vector<JointInterval> box(size_t(m.dof()));
+      for (int k = 0; k < m.dof(); ++k) {
+        const Joint& j = m.joints()[size_t(m.dof_joints()[size_t(k)])];
+        qd[size_t(k)] = state == 0 ? j.max_velocity : std::uniform_real_distribution<double>(-1, 1)(rng) * j.max_velocity;
+        box[size_t(k)] = reachable_interval(q[size_t(k)], qd[size_t(k)], j.max_velocity, j.max_accel, j.lower, j.upper, 0.4);
+      }
+      swept_zone(m, q, qd, 0.4, d, fast);
+      EXPECT_EQ(d.sweep_outside, 0);
+      reference_swept_zone(m, q, qd, 0.4, d, ref);
+      fast_voxels += fast.count(), ref_voxels += ref.count();
+      only_fast += fast.count() - fast.count_and(ref), only_ref += ref.count() - fast.count_and(ref);
+      const int corners = 1 << m.dof();
+      for (int c = 0; c < corners + 40; ++c) {
+        std::vector<double> qc(size_t(m.dof()));
+        for (int k = 0; k < m.dof(); ++k) {
+          const JointInterval& iv = box[size_t(k)];
+          qc[size_t(k)] = c < corners ? ((c >> k) & 1 ? iv.hi : iv.lo)
+                                      : std::uniform_real_distribution<double>(iv.lo, iv.hi)(rng);
+        }
+        posed_occupancy(m, qc, d, posed);
+        escaped += posed.count() - posed.count_and(fast);
+      }
+    }
+    EXPECT_EQ(escaped, 0) << name;
+    // Both over-approximate the same set; the fast one must not be noticeably larger.
+    EXPECT_LE(fast_voxels, ref_voxels + ref_voxels / 100) << name;
+    std::printf("%s: fast %lld voxels, reference %lld, only in fast %lld, only in reference %lld\n", name.c_str(),
+                (long long)fast_voxels, (long long)ref_voxels, (long long)only_fast, (long long)only_ref);
+  }
+}
+
+}  // namespace
+}  // namespace cellguard
