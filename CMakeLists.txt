@@ -55,7 +55,7 @@ cellguard_module(safety    DEPS cellguard_core cellguard_people cellguard_robot)
 cellguard_module(runtime   DEPS cellguard_core cellguard_sensors cellguard_robot cellguard_io cellguard_sim
                                 cellguard_fusion cellguard_background cellguard_people cellguard_safety)
 cellguard_module(placement DEPS cellguard_core cellguard_sensors cellguard_robot cellguard_sim cellguard_fusion
-                                cellguard_background cellguard_io)
+                                cellguard_background cellguard_io cellguard_safety)
 cellguard_module(eval      DEPS cellguard_runtime cellguard_placement)
 cellguard_module(app       DEPS cellguard_eval CLI11::CLI11)
 

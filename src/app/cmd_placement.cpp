@@ -9,6 +9,7 @@
 
 #include "app/commands.hpp"
 #include "core/config_error.hpp"
+#include "safety/safety_zone.hpp"
 #include "placement/tool.hpp"
 
 namespace cellguard::app {
@@ -58,6 +59,7 @@ int run_placement(const PlacementArgs& args) {
   eval.pixel_stride = args.pixel_stride;
   eval.people = scenario.workcell.people;
   eval.access_faces = scenario.workcell.access_faces;
+  eval.safety_radius_m = safety::safety_radius_m(scenario.workcell.people, scenario.workcell.timing);
   const auto t1 = std::chrono::steady_clock::now();
   const placement::PlacementReport report = placement::report_for(world, {}, eval);
   const double t_report = seconds_since(t1);

@@ -1,9 +1,12 @@
 #include "placement/coverage.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "background/support.hpp"
+#include "safety/safety_zone.hpp"
+#include "safety/voxel_set_index.hpp"
 
 namespace cellguard::placement {
 
@@ -27,6 +30,44 @@ void count_at_least(std::span<const BitGrid* const> observed, std::span<BitGrid>
 }
 
 namespace {
+
+// The runtime's HALT predicate for an empty cell: does `possible` come within the safety
+// radius of `danger` (cube gap, as safety::CollisionChecker decides)? Updates the halt
+// fields of st with sample k. Overlap first: the gap query sees boundaries only.
+class HaltCheck {
+ public:
+  HaltCheck(const GridGeometry& g, double radius_m) : radius_(radius_m, g.voxel_size_m()), a_(g), b_(g) {}
+  void apply(const BitGrid& possible, const BitGrid& danger, int k, CoverageStats& st) {
+    const GridGeometry& g = possible.geometry();
+    if (danger.count() == 0 || possible.count() == 0) return;
+    int64_t gap2 = 0;
+    Vec3i pv = Vec3i::Zero(), dv = Vec3i::Zero();
+    a_.copy_from(possible);
+    a_ &= danger;
+    if (a_.count() > 0) {
+      a_.for_each_set([&](int x, int y, int z) { pv = dv = Vec3i(x, y, z); });
+    } else {
+      safety::boundary_of(possible, a_);
+      safety::boundary_of(danger, b_);
+      ia_.build_from_grid(a_);
+      ib_.build_from_grid(b_);
+      const safety::GapQueryResult r = safety::min_cube_gap(ia_, ib_, scratch_);
+      gap2 = r.gap2, pv = r.a, dv = r.b;
+    }
+    if (radius_.covers(gap2)) ++st.halt_samples;
+    const double sep = std::sqrt(double(gap2)) * g.voxel_size_m();
+    if (st.halt_sample < 0 || sep < st.halt_separation_m) {
+      st.halt_separation_m = sep, st.halt_sample = k;
+      st.halt_person_m = g.center_of(pv), st.halt_danger_m = g.center_of(dv);
+    }
+  }
+
+ private:
+  safety::ZoneRadius radius_;
+  BitGrid a_, b_;
+  safety::VoxelSetIndex ia_, ib_;
+  safety::GapQueryScratch scratch_;
+};
 
 std::vector<const BitGrid*> enabled_grids(const PoseSample& p, std::span<const char> enabled) {
   std::vector<const BitGrid*> out;
@@ -62,6 +103,9 @@ CoverageStats coverage_stats(const LayoutObservations& obs, std::span<const char
   std::optional<background::SupportFilter> support;
   BitGrid possible(g), person_any(g);
   if (obs.people) support.emplace(g, *obs.people, obs.access_faces), st.warning_person_possible_m3_max = 0.0;
+  std::optional<HaltCheck> halt;
+  if (obs.people && obs.safety_radius_m >= 0.0) halt.emplace(g, obs.safety_radius_m), st.halt_samples = 0;
+  int sample = 0;
   int64_t warning_ge[kMaxRedundancy + 1] = {0, 0, 0, 0};
   for (const PoseSample& p : obs.poses) {
     const std::vector<const BitGrid*> grids = enabled_grids(p, enabled);
@@ -95,7 +139,9 @@ CoverageStats coverage_stats(const LayoutObservations& obs, std::span<const char
       const double wpp = double(zone.count_and(possible)) * st.voxel_m3;
       wpp_sum += wpp;
       st.warning_person_possible_m3_max = std::max(st.warning_person_possible_m3_max, wpp);
+      if (halt && p.danger.word_count() > 0) halt->apply(possible, p.danger, sample, st);
     }
+    ++sample;
   }
   const int64_t domain_voxels = domain.count();
   st.domain_m3 = double(domain_voxels) * st.voxel_m3;

@@ -28,6 +28,7 @@ struct PoseSample {
   std::vector<BitGrid> observed;  // per sensor
   BitGrid robots;                 // posed occupancy of every robot
   BitGrid warning;                // union of the robots' warning zones
+  BitGrid danger;                 // union of the robots' danger zones (may be empty)
 };
 
 // Everything the statistics need; built by evaluate_layout (placement.hpp).
@@ -37,6 +38,7 @@ struct LayoutObservations {
   std::vector<PoseSample> poses; // at least one
   std::optional<PeopleConfig> people;  // set: also the possibly-a-person statistics
   std::vector<AccessFace> access_faces;
+  double safety_radius_m = -1.0;       // with people, >= 0: also the halt check
   int sensor_count() const { return poses.empty() ? 0 : int(poses.front().observed.size()); }
   const GridGeometry& grid() const { return static_occupied.geometry(); }
 };
@@ -61,6 +63,15 @@ struct CoverageStats {
   double person_possible_m3 = -1.0;
   double warning_person_possible_m3_mean = -1.0;
   double warning_person_possible_m3_max = -1.0;
+  // Halt check (people and safety_radius_m >= 0): the samples at which possibly-a-person
+  // space comes within the safety radius of a danger zone, so that the runtime would halt
+  // the robot in the empty cell; the smallest such separation (cube gap, 0 = overlap) over
+  // all samples and where it lies. -1: not computed.
+  int halt_samples = -1;
+  double halt_separation_m = -1.0;
+  int halt_sample = -1;            // the sample of halt_separation_m
+  Vec3d halt_person_m = Vec3d::Zero();
+  Vec3d halt_danger_m = Vec3d::Zero();
   int64_t warning_ge2_voxels = 0;  // the --suggest objective: sum over samples
   int64_t warning_voxels = 0;
 };

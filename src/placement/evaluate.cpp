@@ -33,12 +33,14 @@ LayoutObservations evaluate_layout(const SceneAtSample& scene_at, const StaticAn
   obs.accessible = statics.accessible;
   obs.people = options.people;
   obs.access_faces = options.access_faces;
+  obs.safety_radius_m = options.safety_radius_m;
   obs.poses.resize(samples.size());
   SampledDepth depth;
   for (size_t p = 0; p < samples.size(); ++p) {
     PoseSample& out = obs.poses[p];
     out.robots = samples[p].robots.word_count() > 0 ? samples[p].robots : BitGrid(grid);
     out.warning = samples[p].warning.word_count() > 0 ? samples[p].warning : BitGrid(grid);
+    out.danger = samples[p].danger.word_count() > 0 ? samples[p].danger : BitGrid(grid);
     const RayScene& scene = scene_at(int(p));
     for (const SensorView& s : sensors) {
       render_depth(scene, s, pixel_stride_for(s, grid, options), depth);

@@ -17,6 +17,7 @@ namespace cellguard::placement {
 struct RobotSample {
   BitGrid robots;   // posed occupancy, union over robots
   BitGrid warning;  // warning zones, union over robots
+  BitGrid danger;   // danger zones, union over robots (empty: no halt check)
 };
 
 // The scene with the robots at sample k (static scene + posed robots). Samples are visited
@@ -33,6 +34,10 @@ struct EvaluateOptions {
   // reach, which is what the runtime must treat as possibly occupied.
   std::optional<PeopleConfig> people;
   std::vector<AccessFace> access_faces;  // with people: where someone outside may reach in
+  // With people: the safety radius of the runtime (safety::safety_radius_m). The report
+  // then says at which samples possibly-a-person space comes within it of a danger zone:
+  // there the runtime halts the robot with nobody in the cell. < 0: no halt check.
+  double safety_radius_m = -1.0;
 };
 
 int pixel_stride_for(const SensorView& sensor, const GridGeometry& grid, const EvaluateOptions& options);

@@ -65,7 +65,7 @@ PlacementWorld::PlacementWorld(sim::Scenario scenario, const SampleOptions& opti
   for (int k = 0; k < n; ++k) {
     const double t = cycle_s_ * (double(k) + 0.5) / double(n);
     sample_times_s_.push_back(t);
-    RobotSample s{BitGrid(g), BitGrid(g)};
+    RobotSample s{BitGrid(g), BitGrid(g), BitGrid(g)};
     for (size_t r = 0; r < robots.size(); ++r) {
       std::vector<double> q(size_t(robots[r].dof())), qd(size_t(robots[r].dof()));
       world_->robot_state(int(r), t, q, qd);
@@ -73,6 +73,8 @@ PlacementWorld::PlacementWorld(sim::Scenario scenario, const SampleOptions& opti
       s.robots |= tmp;
       warning_zone(robots[r], workcell_.timing, q, qd, data[r], tmp);
       s.warning |= tmp;
+      danger_zone(robots[r], workcell_.timing, q, qd, data[r], tmp);
+      s.danger |= tmp;
     }
     samples_.push_back(std::move(s));
   }

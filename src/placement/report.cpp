@@ -52,6 +52,18 @@ std::string summary_markdown(const PlacementReport& r) {
     out += fmt::format("| warning zones possibly a person (mean / worst sample) | {:.4f} / {:.4f} m³ |\n",
                        s.warning_person_possible_m3_mean, s.warning_person_possible_m3_max);
   }
+  if (s.halt_samples >= 0) {
+    out += fmt::format("| samples at which possibly a person comes within the safety radius ({:.2f} m) of a danger "
+                       "zone: the robot halts in the empty cell | {} of {} |\n",
+                       r.observations.safety_radius_m, s.halt_samples, r.observations.poses.size());
+    if (s.halt_sample >= 0) {
+      const double t = size_t(s.halt_sample) < r.sample_times_s.size() ? r.sample_times_s[size_t(s.halt_sample)] : 0.0;
+      out += fmt::format("| closest possibly-a-person voxel to a danger zone | {:.2f} m: ({:.2f}, {:.2f}, {:.2f}) to "
+                         "({:.2f}, {:.2f}, {:.2f}) at t = {:.2f} s |\n",
+                         s.halt_separation_m, s.halt_person_m.x(), s.halt_person_m.y(), s.halt_person_m.z(),
+                         s.halt_danger_m.x(), s.halt_danger_m.y(), s.halt_danger_m.z(), t);
+    }
+  }
   out += fmt::format("| worst height (most unobserved accessible volume) | {:.3f} m |\n\n", worst_height_m(r));
   out += "Single-fault view (the layout with one sensor failed):\n\n";
   out += "| failed sensor | seen by ≥ 1 | ≥ 2 | unobserved accessible | warning ≥ 1 | warning ≥ 2 | seen only by it |\n";
@@ -79,6 +91,10 @@ void stats_rows(std::ostream& os, const std::string& prefix, const CoverageStats
     os << prefix << "person_possible_m3," << s.person_possible_m3 << "\n";
     os << prefix << "warning_person_possible_m3_mean," << s.warning_person_possible_m3_mean << "\n";
     os << prefix << "warning_person_possible_m3_max," << s.warning_person_possible_m3_max << "\n";
+  }
+  if (s.halt_samples >= 0) {
+    os << prefix << "halt_samples," << s.halt_samples << "\n";
+    os << prefix << "halt_separation_m," << s.halt_separation_m << "\n";
   }
 }
 

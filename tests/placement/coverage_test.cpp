@@ -193,5 +193,51 @@ TEST(Coverage, StatisticsOfAHandMadeCase) {
   EXPECT_NEAR(faults[0].without.warning_unobserved_accessible_m3_mean, 36 * 0.001, 1e-9);
 }
 
+TEST(Coverage, HaltCheckIsTheSafetyRadiusBetweenPossiblyAPersonAndTheDangerZone) {
+  // Unobserved block U at x < 0.3 m (a grounded person could stand there); the danger zone
+  // a block starting k voxels along x. The halt check must say "halts" exactly when the
+  // cube gap between them, (k - 3) voxels, is within the safety radius, and report it.
+  const GridGeometry g(Vec3d::Zero(), Vec3d(2.0, 1.0, 1.0), 0.1);
+  for (int k = 1; k <= 9; ++k) {
+    LayoutObservations obs;
+    obs.static_occupied = BitGrid(g);
+    obs.accessible = BitGrid(g);
+    obs.accessible.fill_all();
+    obs.people = PeopleConfig{};
+    obs.safety_radius_m = 0.35;
+    PoseSample p;
+    p.robots = BitGrid(g);
+    p.warning = BitGrid(g);
+    p.danger = BitGrid(g);
+    BitGrid seen(g);
+    for (int z = 0; z < 10; ++z)
+      for (int y = 0; y < 10; ++y)
+        for (int x = 0; x < 20; ++x) {
+          if (x >= 3) seen.set(x, y, z);
+          if (x >= k && x < k + 2 && y >= 4 && y < 6 && z >= 4 && z < 6) p.danger.set(x, y, z);
+        }
+    p.observed = {seen};
+    obs.poses.push_back(p);
+    const CoverageStats st = coverage_stats(obs);
+    const int gap = std::max(0, k - 3);
+    EXPECT_EQ(st.halt_samples, gap * 0.1 <= 0.35 + 1e-9 ? 1 : 0) << k;
+    EXPECT_NEAR(st.halt_separation_m, gap * 0.1, 1e-9) << k;
+    EXPECT_EQ(st.halt_sample, 0);
+    EXPECT_LT(st.halt_person_m.x(), 0.3) << k;
+    EXPECT_GT(st.halt_danger_m.x(), 0.1 * k - 1e-9) << k;
+  }
+}
+
+TEST(Coverage, HaltCheckIsOffWithoutASafetyRadius) {
+  LayoutObservations obs;
+  const GridGeometry g(Vec3d::Zero(), Vec3d(1.0, 1.0, 1.0), 0.1);
+  obs.static_occupied = BitGrid(g);
+  obs.accessible = BitGrid(g);
+  obs.people = PeopleConfig{};
+  PoseSample p{{BitGrid(g)}, BitGrid(g), BitGrid(g), BitGrid(g)};
+  obs.poses.push_back(p);
+  EXPECT_EQ(coverage_stats(obs).halt_samples, -1);
+}
+
 }  // namespace
 }  // namespace cellguard::placement

@@ -52,7 +52,7 @@ TEST(Suggest, BoxSceneSearchBeatsABadLayout) {
   scene.add_aabb({-0.25, -0.25, 0.0}, {0.25, 0.25, 0.6});
   constexpr AccessFace kSides[] = {AccessFace::x_min, AccessFace::x_max, AccessFace::y_min, AccessFace::y_max};
   const StaticAnalysis statics = analyse_static(scene, g, kSides);
-  RobotSample s{BitGrid(g), BitGrid(g)};
+  RobotSample s{BitGrid(g), BitGrid(g), BitGrid(g)};
   for (int z = 6; z < 14; ++z)
     for (int y = 14; y < 26; ++y)
       for (int x = 14; x < 26; ++x) s.warning.set(x, y, z);
