@@ -226,7 +226,8 @@ void reference_sweep_link(const RobotModel& model, RobotData& d, int link, int d
 // over the first (or last) step of the range: the rest of its path lies inside the swept
 // set (see robot_internal::classify_shortcut), whose boundary stays covered, and the
 // cavity fill recovers the inside.
-constexpr int kLadder = 48;  // shortcut steps width / 2^j, j = 1..kLadder-1
+constexpr int kLadder = 48;      // shortcut steps width / 2^j, j = 1..kLadder-1
+constexpr int kMaxColumn = 2048;  // grid layers for the per-column sweep
 
 void sweep_link(const RobotModel& model, RobotData& d, int link, int dst_slot) {
   using namespace robot_internal;
@@ -243,11 +244,10 @@ void sweep_link(const RobotModel& model, RobotData& d, int link, int dst_slot) {
   SampleMarker mk(d.hits);
   const double cos_d0 = std::cos(m.d0), sin_d0 = std::sin(m.d0);
   const uint64_t stamp = ++d.arc_step_stage;
-  // A point's whole range in n equal steps (cos/sin of the step cached per n).
-  auto sweep_full = [&](const ArcFrame& f) {
-    const int n = arc_steps(m, f, m.width);
+  // cos/sin of the step of n equal steps over the range (cached per n).
+  auto step_trig = [&](int n, double& cs, double& ss) {
     const double step = n ? m.width / n : 0.0;
-    double cs = 1.0, ss = 0.0;
+    cs = 1.0, ss = 0.0;
     if (!m.prismatic && n) {
       if (size_t(n) < d.arc_step.size()) {
         if (d.arc_step_stamp[size_t(n)] != stamp) {
@@ -259,7 +259,13 @@ void sweep_link(const RobotModel& model, RobotData& d, int link, int dst_slot) {
         cs = std::cos(step), ss = std::sin(step);
       }
     }
-    sample_arc(m, f, cos_d0, sin_d0, cs, ss, m.d0, step, n, mk);
+  };
+  // A point's whole range in n equal steps.
+  auto sweep_full = [&](const ArcFrame& f) {
+    const int n = arc_steps(m, f, m.width);
+    double cs, ss;
+    step_trig(n, cs, ss);
+    sample_arc(m, f, cos_d0, sin_d0, cs, ss, m.d0, n ? m.width / n : 0.0, n, mk);
   };
   const VoxelModel& vm = model.links()[size_t(link)].voxels;
   for (int i = 0; i < vm.shell_count; ++i) sweep_full(arc_frame(m, g, T * vm.points_m[size_t(i)].cast<double>()));
@@ -294,7 +300,11 @@ void sweep_link(const RobotModel& model, RobotData& d, int link, int dst_slot) {
       }
       return l;
     };
-    int64_t boundary = 0, shortcuts = 0;
+    // An axis along the grid's z (the base joint of an upright robot): cells of one column
+    // share their xy path, so their full sweeps are collected in d.tmp (clear here) and
+    // done per column.
+    const bool by_column = !m.prismatic && m.u.x() == 0.0 && m.u.y() == 0.0 && g.nz() <= kMaxColumn;
+    int64_t boundary = 0, shortcuts = 0, pending = 0;
     for_each_boundary(acc, box, [&](int x, int y, int z) {
       ++boundary;
       const Vec3d p = o + c * Vec3d(double(x), double(y), double(z));
@@ -319,8 +329,35 @@ void sweep_link(const RobotModel& model, RobotData& d, int link, int dst_slot) {
           }
         }
       }
+      if (by_column) {
+        d.tmp.set(x, y, z);
+        ++pending;
+        return;
+      }
       sweep_full(f);
     });
+    if (pending) {
+      std::array<int, kMaxColumn> zs;
+      const int w0 = box[0] >> 6, w1 = box[3] >> 6;
+      for (int y = box[1]; y <= box[4]; ++y)
+        for (int w = w0; w <= w1; ++w) {
+          uint64_t any = 0;
+          for (int z = box[2]; z <= box[5]; ++z) any |= d.tmp.row(y, z)[w];
+          while (any) {
+            const int x = w * 64 + std::countr_zero(any);
+            any &= any - 1;
+            int k = 0;
+            for (int z = box[2]; z <= box[5]; ++z)
+              if ((d.tmp.row(y, z)[w] >> (x & 63)) & 1u) zs[size_t(k++)] = z;
+            const ArcFrame f = arc_frame(m, g, o + c * Vec3d(double(x), double(y), double(zs[0])));
+            const int n = arc_steps(m, f, m.width);
+            double cs, ss;
+            step_trig(n, cs, ss);
+            mk.mark_rotation_column(f, cos_d0, sin_d0, cs, ss, n, zs.data(), k);
+          }
+        }
+      clear_box(d.tmp, box);
+    }
     d.sweep_boundary_cells += boundary;
     d.sweep_shortcut_cells += shortcuts;
     clear_box(acc, box);

@@ -64,6 +64,41 @@ TEST(ArcSweep, FastSamplerMatchesReferenceTwin) {
   EXPECT_LE(differing, cells / 1000);
 }
 
+// For an axis along the grid's z the per-column kernel sets exactly the cells of the
+// per-cell kernel run on each cell of the column.
+TEST(ArcSweep, ColumnKernelMatchesPerCellKernel) {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const GridGeometry g = test_geometry();
+  const Vec3d o = g.origin_m() + Vec3d::Constant(0.5 * kCell);
+  int64_t cells = 0;
+  for (int trial = 0; trial < 100; ++trial) {
+    SweepMotion m = random_motion(rng, false);
+    m.u = Vec3d(0.0, 0.0, trial % 2 ? 1.0 : -1.0);
+    const int x = 20 + int(rng() % 40), y = 20 + int(rng() % 40);
+    std::vector<int> zs;
+    for (int z = 10; z < 70; ++z)
+      if (rng() % 4 == 0) zs.push_back(z);
+    if (zs.empty()) zs.push_back(33);
+    BitGrid column(g), per_cell(g);
+    SampleMarker mc(column), mp(per_cell);
+    m.step_m = 0.25 * kCell;
+    for (size_t k = 0; k < zs.size(); ++k) {
+      const ArcFrame f = arc_frame(m, g, o + kCell * Vec3d(x, y, zs[k]));
+      const int n = arc_steps(m, f, m.width);
+      const double step = n ? m.width / n : 0.0;
+      sample_arc(m, f, std::cos(m.d0), std::sin(m.d0), std::cos(step), std::sin(step), m.d0, step, n, mp);
+      if (k == 0)
+        mc.mark_rotation_column(f, std::cos(m.d0), std::sin(m.d0), std::cos(step), std::sin(step), n, zs.data(),
+                                int(zs.size()));
+    }
+    EXPECT_TRUE(column == per_cell) << trial;
+    EXPECT_EQ(mc.box(), mp.box()) << trial;
+    cells += column.count();
+  }
+  EXPECT_GT(cells, 1000);
+}
+
 // The property the quarter-cell step is chosen for: the samples' cells dilated by 26
 // neighbours hold the axis-aligned box of half-width c sqrt(3)/2 + 20 um (what posed
 // occupancy marks around a cloud point) around every point of the path. Checked on 5^3

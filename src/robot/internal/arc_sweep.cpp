@@ -63,25 +63,82 @@ void SampleMarker::mark_rotation(const ArcFrame& f, double cos_lo, double sin_lo
   int64_t outside = 0;
   uint64_t* const words = words_;
   const int64_t wpr = wpr_, ny = ny_i_;
-  double C = cos_lo, S = sin_lo;
-  for (int i = 0; i <= n; ++i) {
-    const v4f p = F0 + float(C) * E1 + float(S) * E2;
-    const double Cn = C * cos_step - S * sin_step;
-    S = S * cos_step + C * sin_step;
-    C = Cn;
+  auto mark = [&](double c, double s) {
+    const v4f p = F0 + float(c) * E1 + float(s) * E2;
     const v4i in = (p >= zero) & (p < dims);
     if (!(in[0] & in[1] & in[2])) {
       ++outside;  // cannot happen: the sweep grid holds the robot's reach (tests check)
-      continue;
+      return;
     }
     const v4i v = __builtin_convertvector(p, v4i);  // truncation == floor for p >= 0
     words[(int64_t(v[1]) + ny * v[2]) * wpr + (v[0] >> 6)] |= 1ull << (v[0] & 63);
     lo = lo < v ? lo : v;
     hi = hi > v ? hi : v;
+  };
+  // Two interleaved recurrences (even and odd samples, each advancing by two steps) halve
+  // the loop-carried latency.
+  const double cos2 = cos_step * cos_step - sin_step * sin_step, sin2 = 2.0 * sin_step * cos_step;
+  double C0 = cos_lo, S0 = sin_lo;
+  double C1 = C0 * cos_step - S0 * sin_step, S1 = S0 * cos_step + C0 * sin_step;
+  int i = 0;
+  for (; i + 1 <= n; i += 2) {
+    mark(C0, S0);
+    mark(C1, S1);
+    const double C0n = C0 * cos2 - S0 * sin2, C1n = C1 * cos2 - S1 * sin2;
+    S0 = S0 * cos2 + C0 * sin2, S1 = S1 * cos2 + C1 * sin2;
+    C0 = C0n, C1 = C1n;
   }
+  if (i == n) mark(C0, S0);
   state_.samples += n + 1;
   state_.outside += outside;
   for (int a = 0; a < 3; ++a) state_.lo[size_t(a)] = lo[a], state_.hi[size_t(a)] = hi[a];
+  state_.last_word = -1;
+}
+
+void SampleMarker::mark_rotation_column(const ArcFrame& f, double cos_lo, double sin_lo, double cos_step,
+                                        double sin_step, int n, const int* zs, int nzs) {
+  if (nzs <= 0) return;
+  const float F0x = float(f.F0.x()), F0y = float(f.F0.y()), E1x = float(f.E1.x()), E1y = float(f.E1.y());
+  const float E2x = float(f.E2.x()), E2y = float(f.E2.y());
+  const float nx = float(nx_), ny = float(ny_);
+  uint64_t* const words = words_;
+  const int64_t wpr = wpr_, nyi = ny_i_;
+  int64_t outside = 0;
+  int lx = state_.lo[0], ly = state_.lo[1], hx = state_.hi[0], hy = state_.hi[1];
+  int px = -1, py = -1;
+  auto mark = [&](double c, double s) {
+    // The same single-precision expression as mark_rotation's x and y lanes.
+    const float fx = F0x + float(c) * E1x + float(s) * E2x, fy = F0y + float(c) * E1y + float(s) * E2y;
+    if (!(fx >= 0.f && fy >= 0.f && fx < nx && fy < ny)) {
+      outside += nzs;  // cannot happen: the sweep grid holds the robot's reach (tests check)
+      return;
+    }
+    const int x = int(fx), y = int(fy);
+    if (x == px && y == py) return;
+    px = x, py = y;
+    const uint64_t bit = 1ull << (x & 63);
+    for (int k = 0; k < nzs; ++k) words[(int64_t(y) + nyi * zs[k]) * wpr + (x >> 6)] |= bit;
+    lx = std::min(lx, x), ly = std::min(ly, y), hx = std::max(hx, x), hy = std::max(hy, y);
+  };
+  // The same two interleaved recurrences as mark_rotation (bit-identical angles).
+  const double cos2 = cos_step * cos_step - sin_step * sin_step, sin2 = 2.0 * sin_step * cos_step;
+  double C0 = cos_lo, S0 = sin_lo;
+  double C1 = C0 * cos_step - S0 * sin_step, S1 = S0 * cos_step + C0 * sin_step;
+  int i = 0;
+  for (; i + 1 <= n; i += 2) {
+    mark(C0, S0);
+    mark(C1, S1);
+    const double C0n = C0 * cos2 - S0 * sin2, C1n = C1 * cos2 - S1 * sin2;
+    S0 = S0 * cos2 + C0 * sin2, S1 = S1 * cos2 + C1 * sin2;
+    C0 = C0n, C1 = C1n;
+  }
+  if (i == n) mark(C0, S0);
+  state_.samples += int64_t(n + 1) * nzs;
+  state_.outside += outside;
+  if (hx >= lx) {
+    state_.lo = {lx, ly, std::min(state_.lo[2], zs[0])};
+    state_.hi = {hx, hy, std::max(state_.hi[2], zs[nzs - 1])};
+  }
   state_.last_word = -1;
 }
 

@@ -55,6 +55,13 @@ class SampleMarker {
   // double recurrence, positions in single precision 4-lane vectors (rounding below
   // 1e-4 cells for grids up to 2^12 cells a side, inside the sweep's 0.009-cell slack).
   void mark_rotation(const ArcFrame& f, double cos_lo, double sin_lo, double cos_step, double sin_step, int n);
+  // The same path for the cells (x, y, zs[k]) of one grid column, for an axis exactly along
+  // the grid's z (the xy path does not depend on z): the xy cell of each sample is computed
+  // once and, when it differs from the previous sample's, its bit set in every listed layer.
+  // f: the frame of the column's cell at zs[0]; zs ascending. Sets the same cells as
+  // mark_rotation on each cell of the column.
+  void mark_rotation_column(const ArcFrame& f, double cos_lo, double sin_lo, double cos_step, double sin_step, int n,
+                            const int* zs, int nzs);
   Box box() const {
     if (state_.hi[0] < state_.lo[0]) return empty_box();
     return {state_.lo[0], state_.lo[1], state_.lo[2], state_.hi[0], state_.hi[1], state_.hi[2]};
