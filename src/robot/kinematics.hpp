@@ -44,7 +44,7 @@ struct RobotData {
   std::vector<uint64_t> arc_step_stamp;              // the stage that filled arc_step[n]
   uint64_t arc_step_stage = 0;
   int64_t sweep_outside = 0;                  // samples that fell outside the grid (a bug if > 0)
-  int64_t sweep_samples = 0;                  // fast sweep, last zone: samples taken
+  int64_t sweep_samples = 0;                  // fast sweep, last zone: samples taken (per cell, also in a column)
   int64_t sweep_boundary_cells = 0;           // fast sweep, last zone: children's boundary cells swept
   int64_t sweep_shortcut_cells = 0;           // ... of which sampled over one step only (interior shortcut)
 };
