@@ -13,6 +13,43 @@ using internal::fill_row;
 AccessBuffers::AccessBuffers(const GridGeometry& geometry)
     : row(size_t((geometry.nx() + 63) / 64), 0ull) {}
 
+void close_one_voxel_gaps(const BitGrid& walls, BitGrid& out) {
+  assert(walls.geometry() == out.geometry() && &walls != &out);
+  const GridGeometry& g = walls.geometry();
+  const int W = walls.words_per_row();
+  for (int z = 0; z < g.nz(); ++z)
+    for (int y = 0; y < g.ny(); ++y) {
+      const uint64_t* r = walls.row(y, z);
+      uint64_t* o = out.row(y, z);
+      const bool ys = y > 0 && y + 1 < g.ny(), zs = z > 0 && z + 1 < g.nz();
+      const uint64_t* ym = ys ? walls.row(y - 1, z) : nullptr;
+      const uint64_t* yp = ys ? walls.row(y + 1, z) : nullptr;
+      const uint64_t* zm = zs ? walls.row(y, z - 1) : nullptr;
+      const uint64_t* zp = zs ? walls.row(y, z + 1) : nullptr;
+      for (int w = 0; w < W; ++w) {
+        // Neighbour x-1 of bit b is bit b-1 (carried from the previous word), x+1 is b+1.
+        const uint64_t left = (r[w] << 1) | (w > 0 ? r[w - 1] >> 63 : 0ull);
+        const uint64_t right = (r[w] >> 1) | (w + 1 < W ? r[w + 1] << 63 : 0ull);
+        uint64_t gap = left & right;
+        if (ys) gap |= ym[w] & yp[w];
+        if (zs) gap |= zm[w] & zp[w];
+        o[w] = (r[w] | gap) & walls.row_word_mask(w);
+      }
+    }
+}
+
+void close_one_voxel_gaps_reference(const BitGrid& walls, BitGrid& out) {
+  const GridGeometry& g = walls.geometry();
+  out.clear();
+  auto wall = [&](int x, int y, int z) { return g.contains(Vec3i(x, y, z)) && walls.test(x, y, z); };
+  for (int z = 0; z < g.nz(); ++z)
+    for (int y = 0; y < g.ny(); ++y)
+      for (int x = 0; x < g.nx(); ++x)
+        if (wall(x, y, z) || (wall(x - 1, y, z) && wall(x + 1, y, z)) || (wall(x, y - 1, z) && wall(x, y + 1, z)) ||
+            (wall(x, y, z - 1) && wall(x, y, z + 1)))
+          out.set(x, y, z);
+}
+
 void mark_face_layers(std::span<const AccessFace> faces, BitGrid& out) {
   const GridGeometry& g = out.geometry();
   const int W = out.words_per_row();

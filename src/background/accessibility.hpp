@@ -36,6 +36,21 @@ void accessible_space(const BitGrid& passable, std::span<const AccessFace> faces
 // Reference twin: breadth-first search voxel by voxel (allocates; tests only).
 void accessible_space_reference(const BitGrid& passable, std::span<const AccessFace> faces, BitGrid& out);
 
+// out = walls plus every voxel that lies in a one-voxel gap of them: both of its neighbours
+// along x, or along y, or along z are walls. The learner seals its walls with this before
+// the accessibility analysis. Why it is sound: a voxel the sensors missed in the face of a
+// closed object (a grazing view, a surface on a layer boundary) would otherwise open the
+// object's inside, but such a gap is at most one voxel (<= 10 cm at the coarsest grid) wide,
+// less than any body part a person moves through space with except a hand or an arm (ISO
+// 13854: foot 120 mm, leg 180 mm, head 300 mm), so no person can be inside behind it; an
+// arm reaching through belongs to a body outside, which the sensors see or which is
+// possibly-a-person space itself. Wider gaps stay open. Out-of-grid neighbours are not
+// walls. `out` must have walls' geometry; it may not alias walls. No allocation.
+void close_one_voxel_gaps(const BitGrid& walls, BitGrid& out);
+
+// Reference twin: voxel by voxel.
+void close_one_voxel_gaps_reference(const BitGrid& walls, BitGrid& out);
+
 // Sets, in `out`, the voxels of the one-voxel layer of each face in `faces` (not cleared first).
 void mark_face_layers(std::span<const AccessFace> faces, BitGrid& out);
 

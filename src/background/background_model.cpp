@@ -99,7 +99,8 @@ BackgroundModel BackgroundLearner::finish(const BitGrid& robots_moving, const Bi
   BitGrid walls(sensed_occupied);
   walls.and_not(robots_moving);
   walls |= robots_fixed;
-  BitGrid passable(walls);
+  BitGrid passable(geometry_);
+  close_one_voxel_gaps(walls, passable);  // a face voxel the sensors missed does not open a box
   passable.invert();
   passable.clear_layers(0, floor_layers_);  // nobody moves through the floor's hit band
   BitGrid accessible(geometry_);

@@ -143,3 +143,43 @@ TEST(AccessibleSpace, NoFacesMeansNothingAccessible) {
 
 }  // namespace
 }  // namespace cellguard::background
+
+namespace cellguard::background {
+namespace {
+
+TEST(CloseOneVoxelGaps, MatchesTheReferenceOnRandomGrids) {
+  std::mt19937_64 rng(5);
+  for (const GridGeometry& g : {GridGeometry(Vec3d::Zero(), Vec3d(3.3, 0.5, 0.4), 0.05),   // 66 bits per row
+                                GridGeometry(Vec3d::Zero(), Vec3d(0.64, 0.35, 0.3), 0.05)}) {  // 13 bits
+    for (int trial = 0; trial < 20; ++trial) {
+      const BitGrid walls = testing::random_grid(g, 0.2 + 0.03 * trial, rng);
+      BitGrid fast(g), ref(g);
+      close_one_voxel_gaps(walls, fast);
+      close_one_voxel_gaps_reference(walls, ref);
+      ASSERT_TRUE(fast == ref) << trial;
+    }
+  }
+}
+
+TEST(CloseOneVoxelGaps, SealsHolesOneVoxelWideAndLeavesWiderOnesOpen) {
+  const GridGeometry g(Vec3d::Zero(), Vec3d(1.0, 1.0, 1.0), 0.1);
+  BitGrid walls(g), out(g);
+  for (int y = 0; y < 10; ++y)
+    for (int x = 0; x < 10; ++x) walls.set(x, y, 5);  // a floor at z = 5 ...
+  walls.reset(3, 3, 5);                               // ... with a one-voxel hole
+  for (int y = 6; y < 8; ++y)                          // ... and a 2 x 2 hole
+    for (int x = 6; x < 8; ++x) walls.reset(x, y, 5);
+  walls.reset(0, 8, 5);                                // ... and a hole on the grid's edge
+  close_one_voxel_gaps(walls, out);
+  EXPECT_TRUE(out.test(3, 3, 5));
+  for (int y = 6; y < 8; ++y)
+    for (int x = 6; x < 8; ++x) EXPECT_FALSE(out.test(x, y, 5));
+  EXPECT_TRUE(out.test(0, 8, 5));  // its y neighbours are walls: a one-voxel gap along y
+  walls.reset(0, 7, 5);
+  close_one_voxel_gaps(walls, out);
+  EXPECT_FALSE(out.test(0, 8, 5));  // two wide along y, and x - 1 is outside: open
+  EXPECT_EQ(out.count(), walls.count() + 1);
+}
+
+}  // namespace
+}  // namespace cellguard::background

@@ -166,7 +166,8 @@ TEST(BackgroundModel, FloorBandSealsAClosedStandWhoseBottomEdgeIsUnknown) {
     free.fill_all();
     free.and_not(occ);
     free.and_not(inside);
-    for (int z = 0; z < 2; ++z) occ.reset(36, 33, z);  // the band: unknown, not a wall
+    for (int z = 0; z < 2; ++z)  // the band: unknown, not a wall, 2 x 2 (narrower is sealed)
+      for (int y = 33; y < 35; ++y) occ.reset(36, y, z);
     BackgroundLearner learner(cfg);
     for (int i = 0; i < 3; ++i) learner.add_frame(occ, free);
     const BackgroundModel m = learner.finish(none);
@@ -174,6 +175,34 @@ TEST(BackgroundModel, FloorBandSealsAClosedStandWhoseBottomEdgeIsUnknown) {
       EXPECT_EQ(m.inaccessible_unknown().count_and(upper), upper.count());
     else
       EXPECT_EQ(m.inaccessible_unknown().count_and(inside), 0);
+  }
+}
+
+TEST(BackgroundModel, AOneVoxelHoleInAFaceDoesNotOpenABoxButATwoByTwoHoleDoes) {
+  const WorkcellConfig cfg = default_workcell();
+  const GridGeometry g = cfg.grid();
+  for (int width : {1, 2}) {
+    for (int face = 0; face < 3; ++face) {  // a side face (x), a side face (y), the lid (z)
+      BitGrid occ(g), free(g), none(g), inside(g);
+      testing::set_shell(occ, {30, 30, 2}, {38, 38, 10});
+      testing::set_box(inside, {31, 31, 3}, {37, 37, 9});
+      for (int i = 0; i < width; ++i)  // width x width holes
+        for (int j = 0; j < width; ++j) {
+          if (face == 0) occ.reset(38, 33 + i, 5 + j);
+          if (face == 1) occ.reset(33 + i, 38, 5 + j);
+          if (face == 2) occ.reset(33 + i, 34 + j, 10);
+        }
+      free.fill_all();
+      free.and_not(occ);
+      free.and_not(inside);
+      BackgroundLearner learner(cfg);
+      for (int k = 0; k < 3; ++k) learner.add_frame(occ, free);
+      const BackgroundModel m = learner.finish(none);
+      if (width == 1)
+        EXPECT_EQ(m.inaccessible_unknown().count_and(inside), inside.count()) << "face " << face;
+      else
+        EXPECT_EQ(m.inaccessible_unknown().count_and(inside), 0) << "face " << face;
+    }
   }
 }
 
