@@ -21,9 +21,11 @@ void SimRayScene::first_hits(std::span<const Ray> rays, std::span<float> t_hit_m
 
 namespace {
 
-// The longest program cycle among the robots (0 when nobody moves).
-double longest_cycle_s(const sim::Scenario& sc, const std::vector<RobotModel>& robots) {
+// The longest program cycle among the robots (0 when nobody moves), and when the latest
+// first cycle starts (after start_s and the move from a home pose).
+double longest_cycle_s(const sim::Scenario& sc, const std::vector<RobotModel>& robots, double& first_cycle_s) {
   double cycle = 0.0;
+  first_cycle_s = 0.0;
   for (const sim::RobotProgram& prog : sc.programs) {
     const int r = sc.workcell.robot_index(prog.robot);
     if (r < 0) continue;
@@ -35,7 +37,8 @@ double longest_cycle_s(const sim::Scenario& sc, const std::vector<RobotModel>& r
       a_max.push_back(jt.max_accel > 0 ? jt.max_accel : 1.0);
     }
     const sim::JointTrajectory tr(prog, v_max, a_max);
-    cycle = std::max(cycle, prog.start_s + tr.cycle_s());
+    cycle = std::max(cycle, tr.cycle_s());
+    first_cycle_s = std::max(first_cycle_s, tr.cycle_start_s());
   }
   return cycle;
 }
@@ -57,13 +60,14 @@ PlacementWorld::PlacementWorld(sim::Scenario scenario, const SampleOptions& opti
   statics_ = analyse_static(*static_rays_, g, workcell_.access_faces);
 
   const std::vector<RobotModel>& robots = world_->robots();
-  cycle_s_ = longest_cycle_s(world_->scenario(), robots);
+  double first_cycle_s = 0.0;
+  cycle_s_ = longest_cycle_s(world_->scenario(), robots, first_cycle_s);
   const int n = cycle_s_ > 0.0 ? std::max(1, options.samples) : 1;
   std::vector<RobotData> data;
   for (const RobotModel& m : robots) data.emplace_back(m);
   BitGrid tmp(g);
   for (int k = 0; k < n; ++k) {
-    const double t = cycle_s_ * (double(k) + 0.5) / double(n);
+    const double t = first_cycle_s + cycle_s_ * (double(k) + 0.5) / double(n);
     sample_times_s_.push_back(t);
     RobotSample s{BitGrid(g), BitGrid(g), BitGrid(g)};
     for (size_t r = 0; r < robots.size(); ++r) {

@@ -49,7 +49,7 @@ void Trapezoid::eval(double t, double& s, double& sd) const {
 }
 
 JointTrajectory::JointTrajectory(const RobotProgram& p, std::vector<double> v_max, std::vector<double> a_max)
-    : waypoints_(p.waypoints_rad), dwell_s_(p.dwell_s), start_s_(p.start_s), cycle_(p.cycle) {
+    : waypoints_(p.waypoints_rad), home_(p.home_rad), dwell_s_(p.dwell_s), start_s_(p.start_s), cycle_(p.cycle) {
   dof_ = waypoints_.empty() ? int(v_max.size()) : int(waypoints_.front().size());
   for (auto& v : v_max) v *= p.speed_fraction;
   for (auto& a : a_max) a *= p.accel_fraction;
@@ -70,6 +70,10 @@ JointTrajectory::JointTrajectory(const RobotProgram& p, std::vector<double> v_ma
     t += mv.profile.duration_s;
   }
   cycle_s_ = t;
+  if (!home_.empty() && !waypoints_.empty()) {
+    for (int j = 0; j < dof_; ++j) delta[size_t(j)] = waypoints_.front()[size_t(j)] - home_[size_t(j)];
+    lead_ = Trapezoid::fit(delta, v_max, a_max);
+  }
 }
 
 void JointTrajectory::at(double t_s, std::span<double> q, std::span<double> qd) const {
@@ -79,6 +83,17 @@ void JointTrajectory::at(double t_s, std::span<double> q, std::span<double> qd) 
     return;
   }
   double t = t_s - start_s_;
+  if (!home_.empty() && t < lead_.duration_s) {  // at home, or on the way to the first waypoint
+    double s = 0, sd = 0;
+    if (t > 0) lead_.eval(t, s, sd);
+    for (int j = 0; j < dof_; ++j) {
+      const double d = waypoints_.front()[size_t(j)] - home_[size_t(j)];
+      q[size_t(j)] = home_[size_t(j)] + d * s;
+      qd[size_t(j)] = d * sd;
+    }
+    return;
+  }
+  t -= lead_.duration_s;
   if (moves_.empty() || t <= 0) {
     for (int j = 0; j < dof_; ++j) q[size_t(j)] = waypoints_.front()[size_t(j)];
     return;

@@ -17,6 +17,10 @@ struct RobotProgram {
   double dwell_s = 0.3;                           // pause at every waypoint
   double start_s = 0.0;                           // before: at rest at the first waypoint
   bool cycle = true;                              // false: stop at the last waypoint
+  // Where the robot rests until start_s (empty: the first waypoint); it then moves to the
+  // first waypoint once and cycles. The background is learned in this pose, so a pose that
+  // hides no static surface from the sensors (the arm upright) gives a sealed background.
+  std::vector<double> home_rad;
 };
 
 // One move's normalised trapezoid s(t) in [0, 1] over [0, duration].
@@ -36,6 +40,8 @@ class JointTrajectory {
   JointTrajectory(const RobotProgram& program, std::vector<double> v_max, std::vector<double> a_max);
   int dof() const { return dof_; }
   double cycle_s() const { return cycle_s_; }
+  // When the first cycle starts: start_s plus the move from the home pose (if any).
+  double cycle_start_s() const { return start_s_ + lead_.duration_s; }
   // q and qd get dof() entries. Allocation-free.
   void at(double t_s, std::span<double> q, std::span<double> qd) const;
 
@@ -47,6 +53,8 @@ class JointTrajectory {
   };
   std::vector<std::vector<double>> waypoints_;
   std::vector<Move> moves_;
+  std::vector<double> home_;  // empty: no lead-in
+  Trapezoid lead_;            // home -> first waypoint, once, from start_s
   double dwell_s_ = 0, start_s_ = 0, cycle_s_ = 0;
   bool cycle_ = true;
   int dof_ = 0;

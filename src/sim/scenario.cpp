@@ -164,6 +164,18 @@ RobotProgram read_program(const YamlValue& v, const WorkcellConfig& wc) {
     p.waypoints_rad.push_back(std::move(q));
   }
   if (p.waypoints_rad.empty()) w.fail_expected("at least one waypoint");
+  auto home_rad = m.optional("home_rad");
+  auto home_deg = m.optional("home_deg");
+  if (home_rad && home_deg) home_deg->fail("give either home_rad or home_deg, not both");
+  if (home_rad || home_deg) {
+    const YamlValue& h = home_rad ? *home_rad : *home_deg;
+    p.home_rad = h.numbers();
+    if (home_deg)
+      for (auto& x : p.home_rad) x *= kDeg;
+    if (p.home_rad.size() != p.waypoints_rad.front().size())
+      h.fail(fmt::format("expected {} joint values like the waypoints, got {}", p.waypoints_rad.front().size(),
+                         p.home_rad.size()));
+  }
   if (auto x = m.optional("speed_fraction")) {
     p.speed_fraction = x->number_in(0.0, 1.0);
     if (p.speed_fraction <= 0) x->fail_expected("a fraction in (0, 1]");

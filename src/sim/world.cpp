@@ -97,18 +97,20 @@ World::World(Scenario scenario) : scenario_(std::move(scenario)) {
       v_max.push_back(jt.max_velocity > 0 ? jt.max_velocity : 1.0);
       a_max.push_back(jt.max_accel > 0 ? jt.max_accel : 1.0);
     }
-    for (size_t k = 0; k < prog.waypoints_rad.size(); ++k) {
-      const auto& q = prog.waypoints_rad[k];
+    auto check_pose = [&](const std::vector<double>& q, const std::string& name) {
       if (int(q.size()) != model.dof())
-        throw ConfigError(fmt::format("{}.waypoints[{}]: expected {} joint values (robot {}), got {}", where, k,
-                                      model.dof(), model.id(), q.size()));
+        throw ConfigError(fmt::format("{}.{}: expected {} joint values (robot {}), got {}", where, name, model.dof(),
+                                      model.id(), q.size()));
       for (int j = 0; j < model.dof(); ++j) {
         const Joint& jt = model.joints()[size_t(model.dof_joints()[size_t(j)])];
         if (jt.bounded() && (q[size_t(j)] < jt.lower - 1e-9 || q[size_t(j)] > jt.upper + 1e-9))
-          throw ConfigError(fmt::format("{}.waypoints[{}][{}]: expected {} within its limits [{:.4f}, {:.4f}] rad, got {:.4f}",
-                                        where, k, j, jt.name, jt.lower, jt.upper, q[size_t(j)]));
+          throw ConfigError(fmt::format("{}.{}[{}]: expected {} within its limits [{:.4f}, {:.4f}] rad, got {:.4f}",
+                                        where, name, j, jt.name, jt.lower, jt.upper, q[size_t(j)]));
       }
-    }
+    };
+    for (size_t k = 0; k < prog.waypoints_rad.size(); ++k)
+      check_pose(prog.waypoints_rad[k], fmt::format("waypoints[{}]", k));
+    if (!prog.home_rad.empty()) check_pose(prog.home_rad, "home");
     trajectories_[size_t(r)] = JointTrajectory(prog, v_max, a_max);
   }
   for (const auto& ps : scenario_.people) timelines_.emplace_back(ps);

@@ -85,5 +85,37 @@ TEST(JointTrajectory, CyclesThroughWaypointsWithDwellAndReportsVelocity) {
   EXPECT_NEAR(qa[1], qb[1], 1e-9);
 }
 
+TEST(JointTrajectory, RestsAtHomeThenMovesOnceToTheFirstWaypointAndCycles) {
+  RobotProgram p;
+  p.waypoints_rad = {{0.0, 0.0}, {1.0, -0.5}};
+  p.home_rad = {0.4, 1.2};
+  p.dwell_s = 0.2;
+  p.start_s = 1.0;
+  const JointTrajectory tr(p, {2.0, 2.0}, {4.0, 4.0});
+  std::vector<double> q(2), qd(2), q1(2), q2(2), tmp(2);
+  tr.at(0.3, q, qd);
+  EXPECT_EQ(q[0], 0.4);
+  EXPECT_EQ(q[1], 1.2);
+  EXPECT_EQ(qd[1], 0.0);
+  ASSERT_GT(tr.cycle_start_s(), 1.0);
+  tr.at(tr.cycle_start_s(), q, qd);  // arrived, about to dwell
+  EXPECT_NEAR(q[0], 0.0, 1e-12);
+  EXPECT_NEAR(q[1], 0.0, 1e-12);
+  EXPECT_NEAR(qd[1], 0.0, 1e-12);
+  for (double t = 1.0; t < tr.cycle_start_s() + 2 * tr.cycle_s(); t += 0.011) {  // continuous, within limits
+    tr.at(t, q, qd);
+    tr.at(t - 1e-5, q1, tmp);
+    tr.at(t + 1e-5, q2, tmp);
+    for (int j = 0; j < 2; ++j) {
+      EXPECT_NEAR((q2[size_t(j)] - q1[size_t(j)]) / 2e-5, qd[size_t(j)], 1e-3) << t;
+      EXPECT_LE(std::abs(qd[size_t(j)]), 2.0 + 1e-9);
+    }
+  }
+  tr.at(tr.cycle_start_s() + 0.3, q1, tmp);  // the home pose is never visited again
+  tr.at(tr.cycle_start_s() + 0.3 + 3 * tr.cycle_s(), q2, tmp);
+  EXPECT_NEAR(q1[0], q2[0], 1e-9);
+  EXPECT_NEAR(q1[1], q2[1], 1e-9);
+}
+
 }  // namespace
 }  // namespace cellguard::sim
