@@ -1,0 +1,116 @@
+# Experiment (session 4): the paper's 4 m x 4 m x 2 m frame set up in a hall between two walls
+# (north and south, just outside the monitored box), open to aisles at x_min and x_max only.
+# Changes against config/default_workcell.yaml, each found by `cellguard placement` and the
+# runtime (docs/runtime.md, "Session 4: layout experiments"):
+#   - the range cameras use the SR4000's wide-angle optics (69 x 56 deg instead of 43.6 x 34.6):
+#     with the standard lens the floor along the cell's edges is seen by nobody;
+#   - the sensors sit on top of the corner posts (2.05 m): at 1.98 m the top voxel layer is the
+#     sensors' own layer and no ray can prove it free;
+#   - the walls give the rays through the upper cell something to end on within range, so the
+#     space above the robot is observed (with an open hall it can never be: a ray needs a return);
+#   - floor clearance 0.15 m / foot height 0.35 m: with the wide lenses the layer just above the
+#     floor band flickers between free and unknown from frame to frame, and possibly-a-person
+#     space rides along it.
+# The robot is still held in HALT in the empty cell: see the scenario file.
+version: 1
+name: hall-cell
+# Known limitation (docs/placement.md, docs/runtime.md): with corner sensors at 1.98 m, rays
+# through the upper part of the cell end out of range, so much of it stays unknown.
+bounds_m:
+  min: [-2.0, -2.0, 0.0]
+  max: [2.0, 2.0, 2.0]
+voxel_size_m: 0.05
+
+timing:
+  sensor_period_s: 0.05        # one safety cycle per 50 ms (20 Hz)
+  processing_latency_s: 0.10
+  robot_stop_time_s: 0.25      # paper: about 400 ms in total
+  sync_window_s: 0.035
+  cycle_deadline_s: 0.10
+  warning_extra_s: 0.40
+
+people:
+  max_speed_m_s: 1.6           # ISO 13855 approach speed
+  min_blob_voxels: 10          # N_p of the paper
+  connectivity: 26
+  intrusion_allowance_m: 0.0   # C of ISO 13855
+  measurement_uncertainty_m: 0.05   # Z_d of ISO/TS 15066
+  track_gate_m: 0.8
+  foot_height_m: 0.35          # people stand on the floor ...
+  floor_clearance_m: 0.15      # ... above the floor's own hit band
+  max_reach_m: 1.2             # ... and reach at most this far from their feet
+  max_body_path_m: 2.5         # foot to fingertip through the body (raised arm)
+  min_leg_diameter_m: 0.08     # every leg or shoe below foot_height_m is at least this thick
+
+safety:
+  slow_speed_factor: 0.3
+  resume_hold_s: 0.5
+  robot_margin_m: 0.06
+
+fusion:
+  log_odds_occupied: 0.85
+  log_odds_free: -0.4
+  clamp_min: -2.0
+  clamp_max: 3.5
+  occupied_threshold: 0.5
+  free_threshold: -0.3
+  integrator: projective
+  mixed_pixel_filter: true
+  # Stereo holes (texture-less surfaces) say nothing: a voxel is free when every pixel of its
+  # footprint that has a return sees past it and at least a quarter of them have one.
+  free_min_return_share: 0.25
+
+background:
+  learn_frames: 10
+  occupied_fraction: 0.1       # occupied in 1 of 10 learning frames: structure (surface noise)
+  robot_exclusion_margin_m: 0.1
+  allow_absorb: false
+
+access_faces: [x_min, x_max]
+
+sensors:
+  - id: range_ne
+    modality: range
+    resolution: {width_px: 176, height_px: 144}
+    intrinsics: {fx: 128.1, fy: 135.4, cx: 87.5, cy: 71.5}
+    T_world_sensor: {position_m: [1.95, 1.95, 2.05], look_at_m: [0.0, 0.0, 0.5]}
+    frame_rate_hz: 30
+    phase_s: 0.0
+    range_m: {min: 0.1, max: 5.0}
+    range: {noise_sigma_at_1m_m: 0.005, noise_growth_per_m: 1.0, exposure_s: 0.02, min_ir_return: 0.05}
+  - id: range_sw
+    modality: range
+    resolution: {width_px: 176, height_px: 144}
+    intrinsics: {fx: 128.1, fy: 135.4, cx: 87.5, cy: 71.5}
+    T_world_sensor: {position_m: [-1.95, -1.95, 2.05], look_at_m: [0.0, 0.0, 0.5]}
+    frame_rate_hz: 30
+    phase_s: 0.011
+    range_m: {min: 0.1, max: 5.0}
+    range: {noise_sigma_at_1m_m: 0.005, noise_growth_per_m: 1.0, exposure_s: 0.02, min_ir_return: 0.05}
+  - id: stereo_nw
+    modality: stereo
+    resolution: {width_px: 512, height_px: 320}
+    intrinsics: {fx: 426.0, fy: 386.0, cx: 255.5, cy: 159.5}
+    T_world_sensor: {position_m: [-1.95, 1.95, 2.05], look_at_m: [0.0, 0.0, 0.5]}
+    frame_rate_hz: 30
+    phase_s: 0.005
+    range_m: {min: 0.5, max: 6.0}
+    stereo: {baseline_m: 0.22, disparity_sigma_px: 0.15, exposure_s: 0.002, min_texture: 0.08}
+  - id: stereo_se
+    modality: stereo
+    resolution: {width_px: 512, height_px: 320}
+    intrinsics: {fx: 426.0, fy: 386.0, cx: 255.5, cy: 159.5}
+    T_world_sensor: {position_m: [1.95, -1.95, 2.05], look_at_m: [0.0, 0.0, 0.5]}
+    frame_rate_hz: 30
+    phase_s: 0.016
+    range_m: {min: 0.5, max: 6.0}
+    stereo: {baseline_m: 0.22, disparity_sigma_px: 0.15, exposure_s: 0.002, min_texture: 0.08}
+
+robots:
+  - id: ur10e
+    urdf: ${shared}/data/robots/ur10e/robot.urdf
+    T_world_base: {translation_m: [0.0, 0.0, 0.575], rpy_rad: [0.0, 0.0, 0.0]}
+    # UR does not publish acceleration limits; these are conservative assumptions.
+    max_accel_rad_s2: [4.0, 4.0, 6.0, 8.0, 8.0, 8.0]
+    geometry: collision
+    tools: []
