@@ -1,5 +1,6 @@
 // The CLI's contract: exit 0 on success, 2 on bad input with the message on stderr.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -19,7 +20,10 @@ int run(std::vector<std::string> args) {
 }
 
 std::string write_config(const std::string& name, const std::string& text) {
-  const auto path = std::filesystem::temp_directory_path() / name;
+  // A per-process folder: two suites running at once must not share files.
+  const auto dir = std::filesystem::temp_directory_path() / ("cg_cli_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto path = dir / name;
   std::ofstream(path) << text;
   return path.string();
 }

@@ -1,6 +1,7 @@
 // The workcell loader: the default config is valid, and every kind of bad input gets an
 // exact message naming the file, the key path, what was expected and what was found.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -148,7 +149,7 @@ INSTANTIATE_TEST_SUITE_P(
     [](const ::testing::TestParamInfo<BadCase>& info) { return std::string(info.param.name); });
 
 TEST(WorkcellConfig, PathsResolveRelativeToTheConfigFile) {
-  const auto dir = std::filesystem::temp_directory_path() / "cellguard_cfg_test";
+  const auto dir = std::filesystem::temp_directory_path() / ("cellguard_cfg_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir / "robots");
   { std::ofstream(dir / "robots" / "r.urdf") << "<robot name='r'/>"; }
   const std::string yaml =

@@ -2,6 +2,7 @@
 // halts, and resumes after they leave; no missed violation, no collision, every output
 // file present and parseable. And a recording of it replays to the same decisions.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -48,7 +49,7 @@ TEST(DefaultScenario, DISABLED_WorkerMakesTheRobotSlowHaltAndResume) {
   sim::Simulator sim(std::move(scenario));
   SimCommands commands(sim);
   RunOptions o;
-  o.out_dir = std::filesystem::temp_directory_path() / "cg_default_scenario";
+  o.out_dir = std::filesystem::temp_directory_path() / ("cg_default_scenario_" + std::to_string(::getpid()));
   std::filesystem::remove_all(o.out_dir);
   o.quiet = true;
   o.max_pictures = 4;
@@ -95,7 +96,7 @@ TEST(DefaultScenario, ReplayGivesTheSameDecisionsCycleForCycle) {
   // cycle): a deadline no cycle reaches, and coarse voxels so that sanitizer builds are fast.
   scenario.workcell.timing.cycle_deadline_s = 1000.0;
   set_voxel_size(scenario.workcell, 0.10);
-  const auto dir = std::filesystem::temp_directory_path() / "cg_replay_recording";
+  const auto dir = std::filesystem::temp_directory_path() / ("cg_replay_recording_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   io::RecordingWriterOptions ro;
   ro.workcell_base_dir = scenario.workcell.base_dir;
@@ -104,7 +105,7 @@ TEST(DefaultScenario, ReplayGivesTheSameDecisionsCycleForCycle) {
   sim::Simulator sim(std::move(scenario));
   SimCommands commands(sim);
   RunOptions o;
-  o.out_dir = std::filesystem::temp_directory_path() / "cg_replay_live";
+  o.out_dir = std::filesystem::temp_directory_path() / ("cg_replay_live_" + std::to_string(::getpid()));
   o.quiet = true;
   o.pictures = false;
   o.recorder = &writer;
@@ -118,7 +119,7 @@ TEST(DefaultScenario, ReplayGivesTheSameDecisionsCycleForCycle) {
   replay_cfg.background.learn_frames = 3;
   Pipeline replay_pipeline(replay_cfg);
   RunOptions ro2;
-  ro2.out_dir = std::filesystem::temp_directory_path() / "cg_replay_replayed";
+  ro2.out_dir = std::filesystem::temp_directory_path() / ("cg_replay_replayed_" + std::to_string(::getpid()));
   ro2.quiet = true;
   ro2.pictures = false;
   const RunResult replayed = run_safety(replay_pipeline, source, nullptr, nullptr, ro2);

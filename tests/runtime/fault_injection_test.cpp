@@ -3,6 +3,7 @@
 // healthy again. Runs on the simulator with the default workcell's sensors at reduced
 // resolution (fast), the default scenario's scene and robot program, and nobody in the cell, so without faults the robot runs.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <filesystem>
@@ -55,7 +56,7 @@ FaultRun run_with(const std::string& name, int cycles, int from, int to, std::fu
   Pipeline pipeline(scenario.workcell);
   sim::Simulator sim(std::move(scenario));
   RunOptions o;
-  o.out_dir = std::filesystem::temp_directory_path() / ("cg_fault_" + name);
+  o.out_dir = std::filesystem::temp_directory_path() / ("cg_fault_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(o.out_dir);
   o.quiet = true;
   o.pictures = std::getenv("CG_PICS") != nullptr;
