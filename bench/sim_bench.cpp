@@ -17,10 +17,15 @@ Simulator& default_sim() {
   static std::unique_ptr<Simulator> sim = std::make_unique<Simulator>(default_scenario(), SimulatorOptions{false, false});
   return *sim;
 }
+// The same with the cameras' simple reference kernels (the speed-up's baseline, same run).
+Simulator& reference_sim() {
+  static std::unique_ptr<Simulator> sim = std::make_unique<Simulator>(
+      default_scenario(), SimulatorOptions{.ground_truth = false, .truth_images = false, .reference_kernels = true});
+  return *sim;
+}
 
 // All four sensors at a moment when the worker is next to the robot.
-void BM_DefaultScenarioFrameSet(benchmark::State& state) {
-  Simulator& sim = default_sim();
+void frame_set(benchmark::State& state, Simulator& sim) {
   std::vector<DepthFrame> frames(4);
   uint64_t seq = 0;
   for (auto _ : state) {
@@ -29,23 +34,24 @@ void BM_DefaultScenarioFrameSet(benchmark::State& state) {
     benchmark::DoNotOptimize(frames[0].depth_m.data());
   }
 }
+void one_frame(benchmark::State& state, Simulator& sim, int sensor) {
+  DepthFrame f;
+  uint64_t seq = 0;
+  for (auto _ : state) sim.render_frame(sensor, 14.0, seq++, f);
+}
+
+void BM_DefaultScenarioFrameSet(benchmark::State& state) { frame_set(state, default_sim()); }
+void BM_RangeFrame(benchmark::State& state) { one_frame(state, default_sim(), 0); }
+void BM_StereoFrame(benchmark::State& state) { one_frame(state, default_sim(), 2); }
+void BM_ReferenceFrameSet(benchmark::State& state) { frame_set(state, reference_sim()); }
+void BM_ReferenceRangeFrame(benchmark::State& state) { one_frame(state, reference_sim(), 0); }
+void BM_ReferenceStereoFrame(benchmark::State& state) { one_frame(state, reference_sim(), 2); }
 BENCHMARK(BM_DefaultScenarioFrameSet)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
-
-void BM_RangeFrame(benchmark::State& state) {
-  Simulator& sim = default_sim();
-  DepthFrame f;
-  uint64_t seq = 0;
-  for (auto _ : state) sim.render_frame(0, 14.0, seq++, f);
-}
 BENCHMARK(BM_RangeFrame)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
-
-void BM_StereoFrame(benchmark::State& state) {
-  Simulator& sim = default_sim();
-  DepthFrame f;
-  uint64_t seq = 0;
-  for (auto _ : state) sim.render_frame(2, 14.0, seq++, f);
-}
 BENCHMARK(BM_StereoFrame)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+BENCHMARK(BM_ReferenceFrameSet)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+BENCHMARK(BM_ReferenceRangeFrame)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
+BENCHMARK(BM_ReferenceStereoFrame)->Unit(benchmark::kMillisecond)->UseRealTime()->MeasureProcessCPUTime();
 
 // One FrameSource cycle (renders only the frames that are new at the cycle time).
 void BM_SimulatorCycle(benchmark::State& state) {

@@ -1,5 +1,6 @@
 #include "sim/camera_rays.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace cellguard::sim {
@@ -28,6 +29,38 @@ bool project_point(const Intrinsics& k, const Vec3d& p, Vec2d& uv) {
   const Vec2d xy = distort(k, Vec2d(p.x() / p.z(), p.y() / p.z()));
   uv = {k.fx * xy.x() + k.cx, k.fy * xy.y() + k.cy};
   return true;
+}
+
+void ViewRects::build(std::span<const Aabb> boxes, const Pose3d& T) {
+  rects_.clear();
+  unbounded_ = false;
+  const Pose3d T_sensor_world = T.inverse(Eigen::Isometry);
+  // Margins: the boxes (world) for Embree's single-precision geometry, the rectangles for the
+  // single-precision ray directions; both far larger than the rounding they cover.
+  constexpr double kBoxMargin_m = 1e-3, kRectMargin = 1e-5, kMinDepth_m = 1e-3;
+  for (const Aabb& b : boxes) {
+    Rect r{1e300, 1e300, -1e300, -1e300};
+    for (int c = 0; c < 8; ++c) {
+      const Vec3d p_world((c & 1 ? b.max_m.x() + kBoxMargin_m : b.min_m.x() - kBoxMargin_m),
+                          (c & 2 ? b.max_m.y() + kBoxMargin_m : b.min_m.y() - kBoxMargin_m),
+                          (c & 4 ? b.max_m.z() + kBoxMargin_m : b.min_m.z() - kBoxMargin_m));
+      const Vec3d p = T_sensor_world * p_world;
+      if (p.z() < kMinDepth_m) {
+        unbounded_ = true;
+        return;
+      }
+      const double x = p.x() / p.z(), y = p.y() / p.z();
+      r.x0 = std::min(r.x0, x);
+      r.y0 = std::min(r.y0, y);
+      r.x1 = std::max(r.x1, x);
+      r.y1 = std::max(r.y1, y);
+    }
+    r.x0 -= kRectMargin;
+    r.y0 -= kRectMargin;
+    r.x1 += kRectMargin;
+    r.y1 += kRectMargin;
+    rects_.push_back(r);
+  }
 }
 
 CameraRays::CameraRays(const SensorConfig& s) : width_(s.width_px), height_(s.height_px) {

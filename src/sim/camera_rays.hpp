@@ -3,8 +3,10 @@
 // at every pixel corner (Brown-Conrady undone iteratively), so that the direction through
 // any point inside a pixel is a bilinear interpolation (exact without distortion), and the
 // unit direction through every pixel centre. Sensor frame, OpenCV axes.
+#include <span>
 #include <vector>
 
+#include "core/geometry.hpp"
 #include "core/workcell_config.hpp"
 
 namespace cellguard::sim {
@@ -33,6 +35,32 @@ class CameraRays {
   int width_ = 0, height_ = 0;
   std::vector<Vec2f> corners_;  // (width + 1) x (height + 1)
   std::vector<Vec3f> centres_;
+};
+
+// Where world boxes can appear in a camera: per box, a rectangle in normalised undistorted
+// image coordinates (x/z, y/z, sensor frame) that holds the central projection of the whole
+// box, a little enlarged; unbounded when the box reaches behind the camera. A ray from the
+// camera centre whose direction lies in no rectangle cannot meet any of the boxes.
+class ViewRects {
+ public:
+  void build(std::span<const Aabb> boxes_world, const Pose3d& T_world_sensor);
+  // Could the ray with sensor-frame direction d (d.z() > 0) meet one of the boxes?
+  bool may_hit(const Vec3d& d_sensor) const {
+    if (unbounded_) return true;
+    if (d_sensor.z() <= 0) return false;  // every box lies in front of the camera
+    const double x = d_sensor.x() / d_sensor.z(), y = d_sensor.y() / d_sensor.z();
+    for (const Rect& r : rects_)
+      if (x >= r.x0 && x <= r.x1 && y >= r.y0 && y <= r.y1) return true;
+    return false;
+  }
+  bool empty() const { return rects_.empty() && !unbounded_; }
+
+ private:
+  struct Rect {
+    double x0, y0, x1, y1;
+  };
+  std::vector<Rect> rects_;
+  bool unbounded_ = false;
 };
 
 // Normalised, undistorted image coordinates (x/z, y/z) of pixel position (u, v).

@@ -48,87 +48,155 @@ double RangeCamera::return_amplitude(const Material& m, double cos_inc, double r
   const double falloff = std::pow(reference_range_m() / std::max(range_m, 0.05), 2);
   // Specular lobe: a mirror-like highlight only within a few degrees of normal incidence,
   // where it saturates the pixel; elsewhere the weak diffuse part is all that returns.
-  const double spec = m.specular * 40.0 * std::pow(std::max(cos_inc, 0.0), 2000.0);
+  // (A matte material skips the costly pow: its lobe is exactly zero either way.)
+  const double spec = m.specular != 0 ? m.specular * 40.0 * std::pow(std::max(cos_inc, 0.0), 2000.0) : 0.0;
   return (m.ir_reflectivity * cos_inc + spec) * falloff;
 }
 
-void RangeCamera::render(const Scene& scene, const Pose3d& T, uint64_t stream,
-                         std::span<const StrayLight> stray, DepthFrame& out) const {
-  const int w = sensor_.width_px, h = sensor_.height_px;
-  if (out.depth_m.width() != w || out.depth_m.height() != h) {
-    out.depth_m = Image<float>(w, h);
-    out.intensity = Image<uint8_t>(w, h);
+int RangeCamera::footprint_side() const {
+  return artifacts_.mixed_pixels ? std::max(1, int(std::lround(std::sqrt(double(artifacts_.range_footprint_samples)))))
+                                 : 1;
+}
+
+RangeCamera::Return RangeCamera::make_return(const Hit& hit, const Vec3d& dir) const {
+  const Material& mat = (*materials_)[hit.material];
+  Return ret;
+  ret.r = hit.distance_m;
+  ret.a = return_amplitude(mat, std::abs(hit.normal_world.dot(dir)), ret.r);
+  ret.phi = kTwoPi * ret.r / sensor_.max_range_m;
+  ret.refl = mat.ir_reflectivity;
+  ret.p = hit.p_world_m;
+  ret.n = hit.normal_world;
+  return ret;
+}
+
+void RangeCamera::accumulate(const Return& ret, int k, PixelSum& sum) const {
+  if (ret.a > saturation_amplitude()) sum.saturated = true;
+  sum.C[k] += ret.a * std::cos(ret.phi - k * (kTwoPi / 4));
+  if (!sum.any) {
+    sum.any = true;
+    sum.first_p = ret.p;
+    sum.first_n = ret.n;
+    sum.first_refl = ret.refl;
+    sum.first_r = ret.r;
   }
+}
+
+void RangeCamera::finish_pixel(const Scene& scene, std::span<const StrayLight> stray, int px, int m,
+                               const PixelSum& sum, PixelRng& rng, DepthFrame& out) const {
   const Artifacts& art = artifacts_;
-  const int side = art.mixed_pixels ? std::max(1, int(std::lround(std::sqrt(double(art.range_footprint_samples))))) : 1;
-  const int m = side * side;
   const double r_amb = sensor_.max_range_m;
-  const double tfar = art.phase_wrap ? 3.0 * r_amb : r_amb;
+  double I = sum.C[0] - sum.C[2], Q = sum.C[1] - sum.C[3];
+  if (art.interference && sum.any) {
+    for (const StrayLight& s : stray) {
+      double cos2, d2;
+      if (!stray_at(scene, s, sum.first_p, sum.first_n, 0.5f, cos2, d2)) continue;
+      // The other camera's light travels d2 to the surface and first_r back; its
+      // modulation phase is unrelated to ours.
+      const double a = art.interference_gain * s.overlap * sum.first_refl * cos2 *
+                       std::pow(reference_range_m() / std::max(d2, 0.05), 2) *
+                       std::pow(reference_range_m() / std::max(sum.first_r, 0.05), 2);
+      const double phi = kTwoPi * 0.5 * (d2 + sum.first_r) / r_amb + s.phase_rad;
+      I += 2 * m * a * std::cos(phi);
+      Q += 2 * m * a * std::sin(phi);
+    }
+  }
+  const double amplitude = std::sqrt(I * I + Q * Q) / (2.0 * m);
+  double phi = std::atan2(Q, I);
+  if (phi < 0) phi += kTwoPi;
+  double range = phi / kTwoPi * r_amb;
+  float depth = 0.0f;
+  const bool weak = amplitude < std::max(sensor_.range.min_ir_return, 1e-6);
+  const bool dropped = art.ir_dropouts ? (weak || sum.saturated) : amplitude <= 1e-9;
+  if (sum.any && !dropped) {
+    if (art.noise) range += depth_sigma_m(sensor_, range, std::min(amplitude, 1.0)) * rng.normal();
+    const double z = range * double(rays_.centre(px).z());
+    if (range >= sensor_.min_range_m && range < r_amb && z > 0) depth = float(z);
+  }
+  out.depth_m[px] = depth;
+  out.intensity[px] = uint8_t(std::clamp(127.5 * amplitude, 0.0, 255.0));
+}
+
+namespace {
+void allocate(const SensorConfig& s, DepthFrame& out) {
+  if (out.depth_m.width() != s.width_px || out.depth_m.height() != s.height_px) {
+    out.depth_m = Image<float>(s.width_px, s.height_px);
+    out.intensity = Image<uint8_t>(s.width_px, s.height_px);
+  }
+}
+}  // namespace
+
+void RangeCamera::render(const Scene& scene, const Pose3d& T, uint64_t stream, std::span<const StrayLight> stray,
+                         DepthFrame& out) const {
+  allocate(sensor_, out);
+  const int w = sensor_.width_px, h = sensor_.height_px;
+  const Artifacts& art = artifacts_;
+  const int side = footprint_side(), m = side * side;
+  const double tfar = art.phase_wrap ? 3.0 * sensor_.max_range_m : sensor_.max_range_m;
   const Mat3d R = T.linear();
   const Vec3d org = T.translation();
-  const double sat = saturation_amplitude();
+  ViewRects dynamic_view;
+  dynamic_view.build(scene.dynamic_bounds(), T);
   tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
     Hit hit;
     for (int v = rows.begin(); v < rows.end(); ++v)
       for (int u = 0; u < w; ++u) {
         const int px = v * w + u;
         PixelRng rng(stream, uint64_t(px));
-        double C[4] = {0, 0, 0, 0};
-        bool saturated = false;
-        Vec3d first_p = Vec3d::Zero(), first_n = Vec3d::Zero();
-        double first_refl = 0, first_r = 0;
-        bool any = false;
+        PixelSum sum;
+        for (int j = 0; j < m; ++j) {
+          const Vec2d off = footprint_offset(j, side, rng, art.mixed_pixels);
+          const Vec3d d_sensor = rays_.ray(u, v, off.x(), off.y());
+          const Vec3d dir = R * d_sensor;
+          float time[4];
+          for (int k = 0; k < 4; ++k) time[k] = art.motion_blur ? float((k + rng.uniform()) / 4.0) : 0.5f;
+          // The static scene does not move: one trace serves the four taps; only a ray that
+          // may meet a dynamic body is re-traced against them, per tap.
+          const bool on_static = scene.intersect_static(org, dir, 0.02, tfar, hit, false);
+          Return ret_static;
+          if (on_static) ret_static = make_return(hit, dir);
+          const double t_dynamic = on_static ? double(hit.distance_m) : tfar;
+          // Cheap tests first: where the boxes of the dynamic bodies appear in the image, then
+          // the ray against those boxes up to the static hit.
+          const bool may_meet_dynamic =
+              dynamic_view.may_hit(d_sensor) && scene.may_meet_dynamic(org, dir, 0.02, t_dynamic);
+          for (int k = 0; k < 4; ++k) {
+            if (may_meet_dynamic && scene.intersect_dynamic(org, dir, 0.02, t_dynamic, time[k], hit, false))
+              accumulate(make_return(hit, dir), k, sum);
+            else if (on_static)
+              accumulate(ret_static, k, sum);
+          }
+        }
+        finish_pixel(scene, stray, px, m, sum, rng, out);
+      }
+  });
+}
+
+void RangeCamera::render_reference(const Scene& scene, const Pose3d& T, uint64_t stream,
+                                   std::span<const StrayLight> stray, DepthFrame& out) const {
+  allocate(sensor_, out);
+  const int w = sensor_.width_px, h = sensor_.height_px;
+  const Artifacts& art = artifacts_;
+  const int side = footprint_side(), m = side * side;
+  const double tfar = art.phase_wrap ? 3.0 * sensor_.max_range_m : sensor_.max_range_m;
+  const Mat3d R = T.linear();
+  const Vec3d org = T.translation();
+  tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
+    Hit hit;
+    for (int v = rows.begin(); v < rows.end(); ++v)
+      for (int u = 0; u < w; ++u) {
+        const int px = v * w + u;
+        PixelRng rng(stream, uint64_t(px));
+        PixelSum sum;
         for (int j = 0; j < m; ++j) {
           const Vec2d off = footprint_offset(j, side, rng, art.mixed_pixels);
           const Vec3d dir = R * rays_.ray(u, v, off.x(), off.y());
           for (int k = 0; k < 4; ++k) {
             const float time = art.motion_blur ? float((k + rng.uniform()) / 4.0) : 0.5f;
-            if (!scene.intersect(org, dir, 0.02, tfar, time, hit, false)) continue;
-            const Material& mat = (*materials_)[hit.material];
-            const double r = hit.distance_m;
-            const double cos_inc = std::abs(hit.normal_world.dot(dir));
-            const double a = return_amplitude(mat, cos_inc, r);
-            if (a > sat) saturated = true;
-            const double phi = kTwoPi * r / r_amb;
-            C[k] += a * std::cos(phi - k * (kTwoPi / 4));
-            if (!any) {
-              any = true;
-              first_p = hit.p_world_m;
-              first_n = hit.normal_world;
-              first_refl = mat.ir_reflectivity;
-              first_r = r;
-            }
+            if (scene.intersect(org, dir, 0.02, tfar, time, hit, false)) accumulate(make_return(hit, dir), k, sum);
           }
         }
-        double I = C[0] - C[2], Q = C[1] - C[3];
-        if (art.interference && any) {
-          for (const StrayLight& s : stray) {
-            double cos2, d2;
-            if (!stray_at(scene, s, first_p, first_n, 0.5f, cos2, d2)) continue;
-            // The other camera's light travels d2 to the surface and first_r back; its
-            // modulation phase is unrelated to ours.
-            const double a = art.interference_gain * s.overlap * first_refl * cos2 *
-                             std::pow(reference_range_m() / std::max(d2, 0.05), 2) *
-                             std::pow(reference_range_m() / std::max(first_r, 0.05), 2);
-            const double phi = kTwoPi * 0.5 * (d2 + first_r) / r_amb + s.phase_rad;
-            I += 2 * m * a * std::cos(phi);
-            Q += 2 * m * a * std::sin(phi);
-          }
-        }
-        const double amplitude = std::sqrt(I * I + Q * Q) / (2.0 * m);
-        double phi = std::atan2(Q, I);
-        if (phi < 0) phi += kTwoPi;
-        double range = phi / kTwoPi * r_amb;
-        float depth = 0.0f;
-        const bool weak = amplitude < std::max(sensor_.range.min_ir_return, 1e-6);
-        const bool dropped = art.ir_dropouts ? (weak || saturated) : amplitude <= 1e-9;
-        if (any && !dropped) {
-          if (art.noise) range += depth_sigma_m(sensor_, range, std::min(amplitude, 1.0)) * rng.normal();
-          const double z = range * double(rays_.centre(px).z());
-          if (range >= sensor_.min_range_m && range < r_amb && z > 0) depth = float(z);
-        }
-        out.depth_m[px] = depth;
-        out.intensity[px] = uint8_t(std::clamp(127.5 * amplitude, 0.0, 255.0));
+        finish_pixel(scene, stray, px, m, sum, rng, out);
       }
   });
 }

@@ -21,6 +21,7 @@
 #include "sim/artifacts.hpp"
 #include "sim/camera_rays.hpp"
 #include "sim/material.hpp"
+#include "sim/rng.hpp"
 #include "sim/scene.hpp"
 
 namespace cellguard::sim {
@@ -40,9 +41,14 @@ class RangeCamera {
   const CameraRays& rays() const { return rays_; }
 
   // Renders into out.depth_m / out.intensity (allocated on first use). The scene must hold
-  // the exposure's motion; stream seeds the noise.
+  // the exposure's motion; stream seeds the noise. Each footprint ray meets the static scene
+  // once (it does not move) and only the dynamic bodies are re-traced per tap, up to the
+  // static hit (Scene::intersect_split); the same frames as render_reference, bit for bit.
   void render(const Scene& scene, const Pose3d& T_world_sensor, uint64_t stream,
               std::span<const StrayLight> stray, DepthFrame& out) const;
+  // The simple reference: every tap of every footprint point traces the full scene.
+  void render_reference(const Scene& scene, const Pose3d& T_world_sensor, uint64_t stream,
+                        std::span<const StrayLight> stray, DepthFrame& out) const;
 
   // Amplitude of one return (exposed for tests): reflectivity, specular lobe, falloff.
   double return_amplitude(const Material& m, double cos_incidence, double range_m) const;
@@ -50,6 +56,27 @@ class RangeCamera {
   double saturation_amplitude() const { return 12.0; }
 
  private:
+  // What the footprint rays of one pixel accumulated.
+  struct PixelSum {
+    double C[4] = {0, 0, 0, 0};  // the four taps
+    bool saturated = false;
+    bool any = false;             // some ray returned; first_*: the first one that did
+    Vec3d first_p = Vec3d::Zero(), first_n = Vec3d::Zero();
+    double first_refl = 0, first_r = 0;
+  };
+  // One ray's return: amplitude a at phase phi, and what the first return of a pixel keeps.
+  struct Return {
+    double a = 0, phi = 0, r = 0, refl = 0;
+    Vec3d p = Vec3d::Zero(), n = Vec3d::Zero();
+  };
+  Return make_return(const Hit& hit, const Vec3d& dir) const;
+  // Adds a return to tap k.
+  void accumulate(const Return& ret, int k, PixelSum& sum) const;
+  int footprint_side() const;  // footprint samples per pixel = side * side
+  // Interference, phase to range, dropouts and noise: the pixel's depth and intensity.
+  void finish_pixel(const Scene& scene, std::span<const StrayLight> stray, int px, int m, const PixelSum& sum,
+                    PixelRng& rng, DepthFrame& out) const;
+
   SensorConfig sensor_;
   Artifacts artifacts_;
   const MaterialLibrary* materials_;

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <stdexcept>
 
@@ -77,10 +79,23 @@ void init_ray(RTCRayHit& rh, const Vec3d& org, const Vec3d& dir, double tnear, d
   rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
 }
 
+// Grows b to hold M * p for the corners p of the box [lo, hi].
+void add_corners(const Eigen::Matrix<double, 3, 4>& M, const Vec3d& lo, const Vec3d& hi, Aabb& b) {
+  for (int c = 0; c < 8; ++c) {
+    const Vec3d p(c & 1 ? hi.x() : lo.x(), c & 2 ? hi.y() : lo.y(), c & 4 ? hi.z() : lo.z());
+    const Vec3d q = M.leftCols<3>() * p + M.col(3);
+    b.min_m = b.min_m.cwiseMin(q);
+    b.max_m = b.max_m.cwiseMax(q);
+  }
+}
+
+Aabb empty_box() { return {Vec3d::Constant(1e300), Vec3d::Constant(-1e300)}; }
+
 }  // namespace
 
 struct Scene::Rigid {
   RTCScene child = nullptr;
+  Vec3d lo_body = Vec3d::Zero(), hi_body = Vec3d::Zero();  // its mesh's bounds
   RTCGeometry instance = nullptr;
   int material = 0;
   Label label = kNoLabel;
@@ -95,6 +110,7 @@ struct Scene::Person {
   Label label_base = kNoLabel;
   std::array<Pose3d, kBodyPartCount> T0, T1;      // rigid part frames (texture)
   std::array<Eigen::Matrix<double, 3, 4>, kSolidParts.size()> M0, M1;  // scaled solid transforms
+  std::array<Aabb, kBodyPartCount> bounds;  // per part, over the exposure
   bool visible = false;
 };
 
@@ -105,6 +121,9 @@ Scene::Scene() {
   top_ = rtcNewScene(device_);
   rtcSetSceneFlags(top_, RTC_SCENE_FLAG_DYNAMIC);
   rtcSetSceneBuildQuality(top_, RTC_BUILD_QUALITY_LOW);
+  dynamic_ = rtcNewScene(device_);
+  rtcSetSceneFlags(dynamic_, RTC_SCENE_FLAG_DYNAMIC);
+  rtcSetSceneBuildQuality(dynamic_, RTC_BUILD_QUALITY_LOW);
   static_ = rtcNewScene(device_);
   rtcSetSceneBuildQuality(static_, RTC_BUILD_QUALITY_HIGH);
   unit_sphere_ = single_mesh_scene(device_, make_sphere(1.0, 3));
@@ -116,6 +135,7 @@ Scene::~Scene() {
   if (unit_sphere_) rtcReleaseScene(unit_sphere_);
   if (unit_cube_) rtcReleaseScene(unit_cube_);
   if (static_) rtcReleaseScene(static_);
+  if (dynamic_) rtcReleaseScene(dynamic_);
   if (top_) rtcReleaseScene(top_);
   if (device_) rtcReleaseDevice(device_);
 }
@@ -134,6 +154,10 @@ int Scene::add_rigid(const TriangleMesh& mesh_body, int material, Label label) {
   if (finalized_) throw std::logic_error("Scene::add_rigid after finalize");
   auto r = std::make_unique<Rigid>();
   r->child = single_mesh_scene(device_, mesh_body);
+  RTCBounds b;
+  rtcGetSceneBounds(r->child, &b);
+  r->lo_body = Vec3d(b.lower_x, b.lower_y, b.lower_z);
+  r->hi_body = Vec3d(b.upper_x, b.upper_y, b.upper_z);
   r->material = material;
   r->label = label;
   r->instance = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_INSTANCE);
@@ -191,6 +215,7 @@ void Scene::finalize() {
   const auto attach = [&](RTCGeometry g, Entry e) {
     rtcCommitGeometry(g);
     const unsigned id = rtcAttachGeometry(top_, g);
+    rtcAttachGeometryByID(dynamic_, g, id);
     rtcReleaseGeometry(g);
     if (id >= entries_.size()) entries_.resize(id + 1);
     entries_[id] = e;
@@ -232,6 +257,7 @@ void Scene::set_person(int handle, const BodyPose& pose0, const BodyPose& pose1,
   Person& p = *people_[size_t(handle)];
   if (visible) {
     const BodyPose* poses[2] = {&pose0, &pose1};
+    for (auto& b : p.bounds) b = empty_box();
     for (unsigned t = 0; t < 2; ++t) {
       auto* v = static_cast<float*>(rtcGetGeometryBufferData(p.curves, RTC_BUFFER_TYPE_VERTEX, t));
       for (size_t i = 0; i < kCapsuleParts.size(); ++i) {
@@ -241,6 +267,11 @@ void Scene::set_person(int handle, const BodyPose& pose0, const BodyPose& pose1,
           v[8 * i + 4 + size_t(k)] = float(c.b_m[k]);
         }
         v[8 * i + 3] = v[8 * i + 7] = float(c.radius_m);
+        Aabb& b = p.bounds[size_t(kCapsuleParts[i])];
+        for (const Vec3d& e : {c.a_m, c.b_m}) {
+          b.min_m = b.min_m.cwiseMin(e - Vec3d::Constant(c.radius_m));
+          b.max_m = b.max_m.cwiseMax(e + Vec3d::Constant(c.radius_m));
+        }
       }
       rtcUpdateGeometryBuffer(p.curves, RTC_BUFFER_TYPE_VERTEX, t);
       for (size_t k = 0; k < kSolidParts.size(); ++k) {
@@ -250,6 +281,7 @@ void Scene::set_person(int handle, const BodyPose& pose0, const BodyPose& pose1,
         float m[12];
         to_3x4(M, m);
         rtcSetGeometryTransform(p.solids[k], t, RTC_FORMAT_FLOAT3X4_COLUMN_MAJOR, m);
+        add_corners(M, Vec3d::Constant(-1), Vec3d::Constant(1), p.bounds[size_t(kSolidParts[k])]);
       }
       for (int i = 0; i < kBodyPartCount; ++i) (t == 0 ? p.T0 : p.T1)[size_t(i)] = poses[t]->parts[size_t(i)].T_world_part;
     }
@@ -266,6 +298,20 @@ void Scene::set_person(int handle, const BodyPose& pose0, const BodyPose& pose1,
 
 void Scene::commit() {
   rtcCommitScene(top_);
+  rtcCommitScene(dynamic_);
+  // Linear motion blur moves every point of a body on a line between its two poses, so the
+  // box of both poses holds the body throughout the exposure.
+  dynamic_bounds_.clear();
+  for (const auto& r : rigids_) {
+    if (!r->visible) continue;
+    Aabb b = empty_box();
+    for (const Pose3d* T : {&r->T0, &r->T1}) add_corners(affine_of(*T, Vec3d::Ones()), r->lo_body, r->hi_body, b);
+    dynamic_bounds_.push_back(b);
+  }
+  for (const auto& p : people_)
+    if (p->visible)
+      for (const Aabb& b : p->bounds)
+        if (b.min_m.x() <= b.max_m.x()) dynamic_bounds_.push_back(b);
 }
 
 Pose3d Scene::interpolate(const Pose3d& a, const Pose3d& b, float time) const {
@@ -274,15 +320,18 @@ Pose3d Scene::interpolate(const Pose3d& a, const Pose3d& b, float time) const {
   return T;
 }
 
-void Scene::evaluate(const RTCRayHit& rh, Hit& hit, bool with_local) const {
+const Scene::Entry& Scene::entry_of(const RTCRayHit& rh) const {
+  const bool top_level = rh.hit.instID[0] == RTC_INVALID_GEOMETRY_ID;
+  return entries_[top_level ? rh.hit.geomID : rh.hit.instID[0]];
+}
+
+void Scene::evaluate(const RTCRayHit& rh, const Entry& e, Hit& hit, bool with_local) const {
   const Vec3d org(rh.ray.org_x, rh.ray.org_y, rh.ray.org_z);
   const Vec3d dir(rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z);
   const float time = rh.ray.time;
   hit.distance_m = rh.ray.tfar;
   hit.p_world_m = org + double(rh.ray.tfar) * dir;
   Vec3d n(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);
-  const bool top_level = rh.hit.instID[0] == RTC_INVALID_GEOMETRY_ID;
-  const Entry& e = entries_[top_level ? rh.hit.geomID : rh.hit.instID[0]];
   switch (e.kind) {
     case Entry::static_scene: {
       const StaticPiece& s = static_pieces_[rh.hit.geomID];
@@ -335,8 +384,62 @@ bool Scene::intersect(const Vec3d& org, const Vec3d& dir, double tnear, double t
   init_ray(rh, org, dir, tnear, tfar, time);
   rtcIntersect1(top_, &ctx, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
-  evaluate(rh, hit, with_local);
+  evaluate(rh, entry_of(rh), hit, with_local);
   return true;
+}
+
+bool Scene::intersect_static(const Vec3d& org, const Vec3d& dir, double tnear, double tfar, Hit& hit,
+                             bool with_local) const {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  RTCRayHit rh;
+  init_ray(rh, org, dir, tnear, tfar, 0.0f);
+  rtcIntersect1(static_, &ctx, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
+  static const Entry kStatic{Entry::static_scene, -1, 0};
+  evaluate(rh, kStatic, hit, with_local);
+  return true;
+}
+
+bool Scene::intersect_dynamic(const Vec3d& org, const Vec3d& dir, double tnear, double tfar, float time, Hit& hit,
+                              bool with_local) const {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  RTCRayHit rh;
+  init_ray(rh, org, dir, tnear, tfar, time);
+  rtcIntersect1(dynamic_, &ctx, &rh);
+  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
+  evaluate(rh, entry_of(rh), hit, with_local);
+  return true;
+}
+
+bool Scene::may_meet_dynamic(const Vec3d& org, const Vec3d& dir, double tnear, double tfar) const {
+  constexpr double kMargin_m = 1e-3;
+  for (const Aabb& b : dynamic_bounds_) {
+    double t0 = tnear - kMargin_m, t1 = tfar + kMargin_m;
+    bool outside = false;
+    for (int a = 0; a < 3 && !outside; ++a) {
+      const double lo = b.min_m[a] - kMargin_m - org[a], hi = b.max_m[a] + kMargin_m - org[a];
+      if (std::abs(dir[a]) < 1e-12) {
+        outside = lo > 0 || hi < 0;
+        continue;
+      }
+      const double inv = 1.0 / dir[a];
+      const double ta = lo * inv, tb = hi * inv;
+      t0 = std::max(t0, std::min(ta, tb));
+      t1 = std::min(t1, std::max(ta, tb));
+      outside = t0 > t1;
+    }
+    if (!outside) return true;
+  }
+  return false;
+}
+
+bool Scene::intersect_split(const Vec3d& org, const Vec3d& dir, double tnear, double tfar, float time, Hit& hit,
+                            bool with_local) const {
+  const bool s = intersect_static(org, dir, tnear, tfar, hit, with_local);
+  // hit.distance_m is a float: the dynamic trace ends exactly where the static hit lies.
+  return intersect_dynamic(org, dir, tnear, s ? double(hit.distance_m) : tfar, time, hit, with_local) || s;
 }
 
 bool Scene::intersect_distance(const Vec3d& org, const Vec3d& dir, double tnear, double tfar, float time,
@@ -348,8 +451,7 @@ bool Scene::intersect_distance(const Vec3d& org, const Vec3d& dir, double tnear,
   rtcIntersect1(top_, &ctx, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
   distance_m = rh.ray.tfar;
-  const bool top_level = rh.hit.instID[0] == RTC_INVALID_GEOMETRY_ID;
-  const Entry& e = entries_[top_level ? rh.hit.geomID : rh.hit.instID[0]];
+  const Entry& e = entry_of(rh);
   switch (e.kind) {
     case Entry::static_scene: label = static_pieces_[rh.hit.geomID].label; break;
     case Entry::rigid: label = rigids_[size_t(e.owner)]->label; break;
@@ -361,7 +463,8 @@ bool Scene::intersect_distance(const Vec3d& org, const Vec3d& dir, double tnear,
   return true;
 }
 
-bool Scene::occluded(const Vec3d& org, const Vec3d& dir, double tnear, double tfar, float time) const {
+namespace {
+bool occluded_in(RTCScene scene, const Vec3d& org, const Vec3d& dir, double tnear, double tfar, float time) {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   RTCRay r;
@@ -377,8 +480,21 @@ bool Scene::occluded(const Vec3d& org, const Vec3d& dir, double tnear, double tf
   r.mask = 0xffffffffu;
   r.id = 0;
   r.flags = 0;
-  rtcOccluded1(top_, &ctx, &r);
+  rtcOccluded1(scene, &ctx, &r);
   return r.tfar < 0;  // Embree sets tfar = -inf on a hit
+}
+}  // namespace
+
+bool Scene::occluded(const Vec3d& org, const Vec3d& dir, double tnear, double tfar, float time) const {
+  return occluded_in(top_, org, dir, tnear, tfar, time);
+}
+
+bool Scene::occluded_static(const Vec3d& org, const Vec3d& dir, double tnear, double tfar) const {
+  return occluded_in(static_, org, dir, tnear, tfar, 0.0f);
+}
+
+bool Scene::occluded_dynamic(const Vec3d& org, const Vec3d& dir, double tnear, double tfar, float time) const {
+  return occluded_in(dynamic_, org, dir, tnear, tfar, time);
 }
 
 }  // namespace cellguard::sim

@@ -5,6 +5,13 @@
 // limbs, instanced unit spheres and cubes for head, trunk, hands and feet). Each capture sets
 // every dynamic body's pose at the start and at the end of the exposure and commits; Embree's
 // linear motion blur then gives every ray its own time inside the exposure.
+//
+// Besides the full top-level scene, the dynamic bodies (robot links, tools, moving objects,
+// people) also form a dynamic-only top-level scene that shares their geometries. The static
+// scene does not depend on time, so a camera that samples one ray at several times can trace
+// the static scene once and re-trace only the dynamic bodies, up to the static hit, per time:
+// intersect_split() is that fast path for one ray and gives the same closest hit as
+// intersect() (the reference; tested to agree exactly in distance).
 #include <embree3/rtcore.h>
 
 #include <array>
@@ -63,6 +70,25 @@ class Scene {
                           float& distance_m, Label& label) const;
   bool occluded(const Vec3d& org, const Vec3d& dir_world, double tnear_m, double tfar_m, float time) const;
 
+  // The static scene alone (time-independent), and the dynamic bodies alone at `time`.
+  bool intersect_static(const Vec3d& org, const Vec3d& dir_world, double tnear_m, double tfar_m, Hit& hit,
+                        bool with_local = true) const;
+  bool intersect_dynamic(const Vec3d& org, const Vec3d& dir_world, double tnear_m, double tfar_m, float time,
+                         Hit& hit, bool with_local = true) const;
+  bool occluded_static(const Vec3d& org, const Vec3d& dir_world, double tnear_m, double tfar_m) const;
+  bool occluded_dynamic(const Vec3d& org, const Vec3d& dir_world, double tnear_m, double tfar_m, float time) const;
+  // Same closest hit as intersect(): the static scene, then the dynamic bodies up to its hit
+  // (a dynamic body exactly at the static hit's distance wins the tie).
+  bool intersect_split(const Vec3d& org, const Vec3d& dir_world, double tnear_m, double tfar_m, float time,
+                       Hit& hit, bool with_local = true) const;
+
+  // World boxes that hold the enabled dynamic bodies throughout the exposure (as of the last
+  // commit): a ray that meets none of them sees the static scene only.
+  const std::vector<Aabb>& dynamic_bounds() const { return dynamic_bounds_; }
+  // Could the ray meet a dynamic body between tnear and tfar? False only when it misses every
+  // box of dynamic_bounds() (enlarged by a millimetre against single-precision rounding).
+  bool may_meet_dynamic(const Vec3d& org, const Vec3d& dir_world, double tnear_m, double tfar_m) const;
+
   int rigid_count() const { return int(rigids_.size()); }
   int person_count() const { return int(people_.size()); }
   // Last Embree error message, empty if none.
@@ -82,18 +108,22 @@ class Scene {
     Label label;
   };
 
-  void evaluate(const RTCRayHit& rh, Hit& hit, bool with_local) const;
+  // What the hit of a ray traced in top_ or dynamic_ (whose geometry ids agree) stands for.
+  const Entry& entry_of(const RTCRayHit& rh) const;
+  void evaluate(const RTCRayHit& rh, const Entry& e, Hit& hit, bool with_local) const;
   Pose3d interpolate(const Pose3d& a, const Pose3d& b, float time) const;
 
   RTCDevice device_ = nullptr;
   RTCScene top_ = nullptr;
   RTCScene static_ = nullptr;
+  RTCScene dynamic_ = nullptr;              // the dynamic geometries of top_, same geometry ids
   RTCScene unit_sphere_ = nullptr;
   RTCScene unit_cube_ = nullptr;
   std::vector<StaticPiece> static_pieces_;  // by geometry id in static_
   std::vector<std::unique_ptr<Rigid>> rigids_;
   std::vector<std::unique_ptr<Person>> people_;
   std::vector<Entry> entries_;              // by geometry id in top_
+  std::vector<Aabb> dynamic_bounds_;
   bool finalized_ = false;
   std::string error_;
 };

@@ -100,9 +100,12 @@ void Simulator::render_frame(int sensor, double t_s, uint64_t sequence, DepthFra
   if (range_[size_t(sensor)]) {
     if (world_->scenario().artifacts.interference) stray_lights(sensor, t_s, sequence, stray_);
     else stray_.clear();
-    range_[size_t(sensor)]->render(world_->scene(), s.T_world_sensor, stream, stray_, out);
+    if (options_.reference_kernels) range_[size_t(sensor)]->render_reference(world_->scene(), s.T_world_sensor, stream, stray_, out);
+    else range_[size_t(sensor)]->render(world_->scene(), s.T_world_sensor, stream, stray_, out);
   } else {
-    stereo_[size_t(sensor)]->render(world_->scene(), s.T_world_sensor, stream, stereo_scratch_[size_t(sensor)], out);
+    StereoCamera& cam = *stereo_[size_t(sensor)];
+    if (options_.reference_kernels) cam.render_reference(world_->scene(), s.T_world_sensor, stream, stereo_scratch_[size_t(sensor)], out);
+    else cam.render(world_->scene(), s.T_world_sensor, stream, stereo_scratch_[size_t(sensor)], out);
   }
   if (truth) {
     truth->sensor = sensor;

@@ -23,6 +23,7 @@ namespace cellguard::sim {
 struct SimulatorOptions {
   bool ground_truth = true;   // per cycle: person voxels, robot states
   bool truth_images = true;   // per rendered frame: label and true-depth images
+  bool reference_kernels = false;  // render with the cameras' simple reference kernels (tests, benchmarks)
 };
 
 struct GroundTruth {

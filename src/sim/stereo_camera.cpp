@@ -34,6 +34,39 @@ double StereoCamera::local_contrast(const Scratch& s, int u, int v) const {
 }
 
 void StereoCamera::render(const Scene& scene, const Pose3d& T, uint64_t stream, Scratch& s, DepthFrame& out) const {
+  ViewRects left, right;
+  left.build(scene.dynamic_bounds(), T);
+  Pose3d T_right = T;
+  T_right.translation() = T * Vec3d(sensor_.stereo.baseline_m, 0, 0);
+  right.build(scene.dynamic_bounds(), T_right);
+  const auto trace = [&](const Vec3d& org, const Vec3d& dir, double tnear, double tfar, float time,
+                         const Vec3d& d_sensor, Hit& hit) {
+    const bool on_static = scene.intersect_static(org, dir, tnear, tfar, hit, true);
+    const double t_dynamic = on_static ? double(hit.distance_m) : tfar;
+    if (!left.may_hit(d_sensor) || !scene.may_meet_dynamic(org, dir, tnear, t_dynamic)) return on_static;
+    return scene.intersect_dynamic(org, dir, tnear, t_dynamic, time, hit, true) || on_static;
+  };
+  const auto shadowed = [&](const Vec3d& org, const Vec3d& dir, double tnear, double tfar, float time,
+                            const Vec3d& d_sensor) {
+    return scene.occluded_static(org, dir, tnear, tfar) ||
+           (right.may_hit(d_sensor) && scene.may_meet_dynamic(org, dir, tnear, tfar) &&
+            scene.occluded_dynamic(org, dir, tnear, tfar, time));
+  };
+  render_with(trace, shadowed, T, stream, s, out);
+}
+
+void StereoCamera::render_reference(const Scene& scene, const Pose3d& T, uint64_t stream, Scratch& s,
+                                    DepthFrame& out) const {
+  const auto trace = [&](const Vec3d& org, const Vec3d& dir, double tnear, double tfar, float time, const Vec3d&,
+                         Hit& hit) { return scene.intersect(org, dir, tnear, tfar, time, hit, true); };
+  const auto shadowed = [&](const Vec3d& org, const Vec3d& dir, double tnear, double tfar, float time,
+                            const Vec3d&) { return scene.occluded(org, dir, tnear, tfar, time); };
+  render_with(trace, shadowed, T, stream, s, out);
+}
+
+template <class Trace, class Shadowed>
+void StereoCamera::render_with(const Trace& trace, const Shadowed& shadowed, const Pose3d& T, uint64_t stream,
+                               Scratch& s, DepthFrame& out) const {
   const int w = sensor_.width_px, h = sensor_.height_px;
   const size_t n = size_t(w) * size_t(h);
   if (out.depth_m.width() != w || out.depth_m.height() != h) {
@@ -65,7 +98,7 @@ void StereoCamera::render(const Scene& scene, const Pose3d& T, uint64_t stream, 
         const float time = art.motion_blur ? float(rng.uniform()) : 0.5f;
         float gray = 0.0f, z = 0.0f, period = 0.0f;
         uint8_t both = 0;
-        if (scene.intersect(org, dir, 0.02, tfar, time, hit, true)) {
+        if (trace(org, dir, 0.02, tfar, time, d_cam, hit)) {
           const Material& mat = (*materials_)[hit.material];
           const double cos_view = std::max(0.2, std::abs(hit.normal_world.dot(dir)));
           const double footprint = hit.distance_m / (fx * cos_view);
@@ -93,7 +126,7 @@ void StereoCamera::render(const Scene& scene, const Pose3d& T, uint64_t stream, 
             } else {
               const Vec3d to = hit.p_world_m - org_right;
               const double dist = to.norm();
-              if (scene.occluded(org_right, to / dist, 0.02, dist - std::max(0.02, 0.01 * dist), time)) both = 0;
+              if (shadowed(org_right, to / dist, 0.02, dist - std::max(0.02, 0.01 * dist), time, p_r)) both = 0;
             }
           }
         }

@@ -33,14 +33,27 @@ class StereoCamera {
     std::vector<uint8_t> seen_by_both;
     std::vector<double> sum, sum2;  // integral images
   };
+  // Fast path: each ray meets the static scene and, only where a dynamic body may lie on it
+  // (Scene::dynamic_bounds seen from either camera), the dynamic bodies; the same frames as
+  // render_reference, bit for bit.
   void render(const Scene& scene, const Pose3d& T_world_sensor, uint64_t stream, Scratch& scratch,
               DepthFrame& out) const;
+  // The simple reference: every ray traces the full scene.
+  void render_reference(const Scene& scene, const Pose3d& T_world_sensor, uint64_t stream, Scratch& scratch,
+                        DepthFrame& out) const;
 
   // Local contrast (standard deviation of intensity) over the window centred on (u, v),
   // from the integral images in scratch. Exposed for tests.
   double local_contrast(const Scratch& s, int u, int v) const;
 
  private:
+  // Both renderers; trace(org, dir, tnear, tfar, time, d_sensor, hit) finds the first hit of
+  // the reference camera's ray, shadowed(org, dir, tnear, tfar, time, d_sensor) asks whether
+  // the second camera's ray is blocked (d_sensor: the ray's direction in its camera's frame).
+  template <class Trace, class Shadowed>
+  void render_with(const Trace& trace, const Shadowed& shadowed, const Pose3d& T_world_sensor, uint64_t stream,
+                   Scratch& scratch, DepthFrame& out) const;
+
   SensorConfig sensor_;
   Artifacts artifacts_;
   const MaterialLibrary* materials_;
