@@ -12,6 +12,7 @@
 #include "background/foreground.hpp"
 #include "background/robot_occupancy.hpp"
 #include "background/shadow_tracker.hpp"
+#include "background/support.hpp"
 #include "fusion/fuse.hpp"
 #include "robot/occupancy.hpp"
 #include "sim/simulator.hpp"
@@ -104,6 +105,56 @@ void BM_BackgroundStage(benchmark::State& state) {
   state.counters["fg_voxels"] = double(fg_voxels);
 }
 
+// The runtime's whole background stage per cycle (SafetyCycle::stage_background): mask,
+// foreground + accessibility + tracker, then the grounded-person filter (support).
+void BM_BackgroundStageWithSupport(benchmark::State& state) {
+  const Scene& s = scene_at(voxel_of(state));
+  const GridGeometry g = s.cfg.grid();
+  RobotRemovalMask removal(s.cfg);
+  ShadowTracker tracker(s.cfg);
+  SupportFilter support(g, s.cfg.people, s.cfg.access_faces);
+  Foreground fg(g);
+  BitGrid mask(g);
+  size_t i = 0;
+  int64_t unobserved = 0;
+  for (auto _ : state) {
+    const Recorded& r = s.cycles[i++ % s.cycles.size()];
+    removal.build(r.robots_posed, mask);
+    tracker.update(s.model, r.occupied, r.free, r.unknown, mask, s.period_s, fg);
+    support.apply(fg.all, fg.unobserved);
+    fg.all.copy_from(fg.observed);
+    fg.all |= fg.unobserved;
+    unobserved = fg.unobserved.count();
+    benchmark::DoNotOptimize(fg.all.words());
+  }
+  state.counters["unobserved"] = double(unobserved);
+}
+
+// The grounded-person filter alone, on the tracker's output of each recorded cycle.
+void BM_SupportFilter(benchmark::State& state) {
+  const Scene& s = scene_at(voxel_of(state));
+  const GridGeometry g = s.cfg.grid();
+  RobotRemovalMask removal(s.cfg);
+  ShadowTracker tracker(s.cfg);
+  BitGrid mask(g);
+  std::vector<Foreground> inputs;
+  for (const Recorded& r : s.cycles) {
+    removal.build(r.robots_posed, mask);
+    inputs.emplace_back(g);
+    tracker.update(s.model, r.occupied, r.free, r.unknown, mask, s.period_s, inputs.back());
+  }
+  SupportFilter support(g, s.cfg.people, s.cfg.access_faces);
+  BitGrid unobserved(g);
+  size_t i = 0;
+  for (auto _ : state) {
+    const Foreground& in = inputs[i++ % inputs.size()];
+    unobserved.copy_from(in.unobserved);
+    support.apply(in.all, unobserved);
+    benchmark::DoNotOptimize(unobserved.words());
+  }
+  state.counters["rounds"] = double(support.last_rounds());
+}
+
 // The paper's stage without the tracker: removal mask + subtraction + accessibility.
 void BM_RemovalAndForeground(benchmark::State& state) {
   const Scene& s = scene_at(voxel_of(state));
@@ -148,6 +199,8 @@ void BM_RobotRemovalMask(benchmark::State& state) {
 }
 
 BENCHMARK(BM_BackgroundStage)->Arg(5)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BackgroundStageWithSupport)->Arg(5)->Arg(2)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SupportFilter)->Arg(5)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RemovalAndForeground)->Arg(5)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AccessibleSpace)->Arg(5)->Arg(2)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_RobotRemovalMask)->Arg(5)->Arg(2)->Unit(benchmark::kMillisecond);

@@ -3,6 +3,9 @@
 #include <cassert>
 #include <cmath>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include "background/internal/bit_rows.hpp"
 
 namespace cellguard::background {
@@ -77,6 +80,23 @@ void dilate_ball_reference(const BitGrid& src, double radius_m, BitGrid& out) {
   });
 }
 
+namespace {
+// Grids of fewer words than this are dilated on the calling thread; larger ones split their
+// layers over TBB tasks (each output row is written by one task: the result does not depend
+// on the split).
+constexpr int64_t kParallelCubeWords = 32768;
+
+template <class F>
+void for_layers(const GridGeometry& g, int words_per_row, F&& f) {
+  if (int64_t(g.nz()) * g.ny() * words_per_row < kParallelCubeWords) {
+    f(0, g.nz());
+    return;
+  }
+  tbb::parallel_for(tbb::blocked_range<int>(0, g.nz(), 4),
+                    [&](const tbb::blocked_range<int>& r) { f(r.begin(), r.end()); });
+}
+}  // namespace
+
 void dilate_cube(const BitGrid& src, int k, BitGrid& tmp, BitGrid& out) {
   assert(&src != &out && &tmp != &out && &tmp != &src);
   const GridGeometry& g = src.geometry();
@@ -87,34 +107,38 @@ void dilate_cube(const BitGrid& src, int k, BitGrid& tmp, BitGrid& out) {
     out.copy_from(src);
     return;
   }
-  // x: per row, into out.
-  for (int z = 0; z < nz; ++z)
-    for (int y = 0; y < ny; ++y) {
-      const uint64_t* s = src.row(y, z);
-      uint64_t* o = out.row(y, z);
-      if (row_any(s, W)) dilate_row_x(o, s, W, k, last_mask);
-      else for (int w = 0; w < W; ++w) o[w] = 0;
-    }
-  // y: out -> tmp, OR over the window [y-k, y+k] inside each z-slice.
-  for (int z = 0; z < nz; ++z)
-    for (int y = 0; y < ny; ++y) {
-      uint64_t* t = tmp.row(y, z);
-      for (int w = 0; w < W; ++w) t[w] = 0;
-      for (int yy = std::max(0, y - k); yy <= std::min(ny - 1, y + k); ++yy) {
-        const uint64_t* o = out.row(yy, z);
-        for (int w = 0; w < W; ++w) t[w] |= o[w];
+  // x: per row, into out; then y: out -> tmp, OR over the window [y-k, y+k] inside each
+  // z-slice (both within a layer).
+  for_layers(g, W, [&](int z0, int z1) {
+    for (int z = z0; z < z1; ++z) {
+      for (int y = 0; y < ny; ++y) {
+        const uint64_t* s = src.row(y, z);
+        uint64_t* o = out.row(y, z);
+        if (row_any(s, W)) dilate_row_x(o, s, W, k, last_mask);
+        else for (int w = 0; w < W; ++w) o[w] = 0;
+      }
+      for (int y = 0; y < ny; ++y) {
+        uint64_t* t = tmp.row(y, z);
+        for (int w = 0; w < W; ++w) t[w] = 0;
+        for (int yy = std::max(0, y - k); yy <= std::min(ny - 1, y + k); ++yy) {
+          const uint64_t* o = out.row(yy, z);
+          for (int w = 0; w < W; ++w) t[w] |= o[w];
+        }
       }
     }
+  });
   // z: tmp -> out.
-  for (int z = 0; z < nz; ++z)
-    for (int y = 0; y < ny; ++y) {
-      uint64_t* o = out.row(y, z);
-      for (int w = 0; w < W; ++w) o[w] = 0;
-      for (int zz = std::max(0, z - k); zz <= std::min(nz - 1, z + k); ++zz) {
-        const uint64_t* t = tmp.row(y, zz);
-        for (int w = 0; w < W; ++w) o[w] |= t[w];
+  for_layers(g, W, [&](int z0, int z1) {
+    for (int z = z0; z < z1; ++z)
+      for (int y = 0; y < ny; ++y) {
+        uint64_t* o = out.row(y, z);
+        for (int w = 0; w < W; ++w) o[w] = 0;
+        for (int zz = std::max(0, z - k); zz <= std::min(nz - 1, z + k); ++zz) {
+          const uint64_t* t = tmp.row(y, zz);
+          for (int w = 0; w < W; ++w) o[w] |= t[w];
+        }
       }
-    }
+  });
 }
 
 void dilate_cube_reference(const BitGrid& src, int k, BitGrid& out) {

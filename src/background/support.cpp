@@ -6,8 +6,12 @@
 #include <tuple>
 #include <utility>
 
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
 #include "background/accessibility.hpp"
 #include "background/dilation.hpp"
+#include "background/internal/support_kernels.hpp"
 
 namespace cellguard::background {
 
@@ -57,6 +61,17 @@ std::vector<uint8_t> outside_feet(std::span<const AccessFace> faces, int nx, int
   return foot;
 }
 
+// Whole-grid row passes: on the calling thread for small grids, else their layers split
+// over TBB tasks (every row is written by one task: the result does not depend on the split).
+template <class F>
+void for_layers(int nz, int ny, int words_per_row, F&& f) {
+  if (int64_t(nz) * ny * words_per_row < 32768) {
+    f(0, nz);
+    return;
+  }
+  tbb::parallel_for(tbb::blocked_range<int>(0, nz, 4), [&](const tbb::blocked_range<int>& r) { f(r.begin(), r.end()); });
+}
+
 }  // namespace
 
 int first_foot_layer(const PeopleConfig& people, const GridGeometry& geometry) {
@@ -65,29 +80,58 @@ int first_foot_layer(const PeopleConfig& people, const GridGeometry& geometry) {
 
 // Possible feet: possible voxels of the foot layers; with the legs rule only those in a
 // 2 x 2 block (in one layer) of possible voxels, since a leg's cross-section overlaps such
-// a block and none of the voxels it overlaps is known empty.
+// a block and none of the voxels it overlaps is known empty. Word-parallel: per pair of rows
+// (y, y + 1), a = both set, b = a ∧ (a >> 1) marks the blocks' lower-x corners, and the
+// block's four voxels are b ∨ (b << 1) in both rows (padding bits are zero, so no block
+// starts at the last column).
 void select_feet(const BitGrid& possible, int first, int end, bool legs_rule, BitGrid& feet) {
   const GridGeometry& g = possible.geometry();
-  feet.clear();
+  const int W = feet.words_per_row(), ny = g.ny();
+  first = std::clamp(first, 0, g.nz());
+  end = std::clamp(end, first, g.nz());
+  feet.clear_layers(0, first);
+  feet.clear_layers(end, g.nz());
   for (int z = first; z < end; ++z) {
     if (!legs_rule) {
-      for (int y = 0; y < g.ny(); ++y) {
-        const uint64_t* s = possible.row(y, z);
-        uint64_t* d = feet.row(y, z);
-        for (int w = 0; w < feet.words_per_row(); ++w) d[w] = s[w];
-      }
+      for (int y = 0; y < ny; ++y) std::copy_n(possible.row(y, z), W, feet.row(y, z));
       continue;
     }
-    for (int y = 0; y + 1 < g.ny(); ++y)
-      for (int x = 0; x + 1 < g.nx(); ++x)
-        if (possible.test(x, y, z) && possible.test(x + 1, y, z) && possible.test(x, y + 1, z) &&
-            possible.test(x + 1, y + 1, z)) {
+    for (int y = 0; y < ny; ++y) std::fill_n(feet.row(y, z), W, 0ull);
+    for (int y = 0; y + 1 < ny; ++y) {
+      const uint64_t *p0 = possible.row(y, z), *p1 = possible.row(y + 1, z);
+      uint64_t *f0 = feet.row(y, z), *f1 = feet.row(y + 1, z);
+      uint64_t prev_b = 0;
+      for (int w = 0; w < W; ++w) {
+        const uint64_t a = p0[w] & p1[w];
+        const uint64_t a_next = w + 1 < W ? p0[w + 1] & p1[w + 1] : 0;
+        const uint64_t b = a & ((a >> 1) | (a_next << 63));
+        const uint64_t m = b | (b << 1) | (prev_b >> 63);
+        prev_b = b;
+        f0[w] |= m;
+        f1[w] |= m;
+      }
+    }
+  }
+}
+
+void select_feet_reference(const BitGrid& possible, int first, int end, bool legs_rule, BitGrid& feet) {
+  const GridGeometry& g = possible.geometry();
+  feet.clear();
+  for (int z = std::max(first, 0); z < std::min(end, g.nz()); ++z)
+    for (int y = 0; y < g.ny(); ++y)
+      for (int x = 0; x < g.nx(); ++x) {
+        if (!legs_rule) {
+          if (possible.test(x, y, z)) feet.set(x, y, z);
+          continue;
+        }
+        if (y + 1 < g.ny() && x + 1 < g.nx() && possible.test(x, y, z) && possible.test(x + 1, y, z) &&
+            possible.test(x, y + 1, z) && possible.test(x + 1, y + 1, z)) {
           feet.set(x, y, z);
           feet.set(x + 1, y, z);
           feet.set(x, y + 1, z);
           feet.set(x + 1, y + 1, z);
         }
-  }
+      }
 }
 
 namespace {
@@ -102,12 +146,13 @@ bool within(int dx, int dy, double reach_m, double voxel_m) {
 SupportFilter::SupportFilter(const GridGeometry& geometry, const PeopleConfig& people,
                              std::span<const AccessFace> access_faces)
     : geometry_(geometry),
-      foot_(size_t(geometry.nx()) * size_t(geometry.ny())),
-      reach_(foot_.size()),
-      outside_feet_(outside_feet(access_faces, geometry.nx(), geometry.ny())),
-      passable_(geometry), reached_(geometry), frontier_(geometry), next_(geometry), tmp_(geometry),
-      feet_(geometry),
-      face_layers_(geometry) {
+      reach_(size_t(geometry.nx()) * size_t(geometry.ny())),
+      foot_rows_(size_t(geometry.ny()) * size_t((geometry.nx() + 63) / 64)),
+      outside_rows_(foot_rows_.size()),
+      reach_rows_(foot_rows_.size()),
+      passable_(geometry), seeds_(geometry), remaining_(geometry), feet_(geometry),
+      face_layers_(geometry),
+      growth_(geometry) {
   mark_face_layers(access_faces, face_layers_);
   const double s = geometry.voxel_size_m();
   legs_rule_ = legs_rule_applies(people.min_leg_diameter_m, s);
@@ -120,61 +165,58 @@ SupportFilter::SupportFilter(const GridGeometry& geometry, const PeopleConfig& p
       if (within(dx, dy, people.max_reach_m, s)) half = dx;
     if (half >= 0) disc_rows_.push_back({dy, half});
   }
+  reach_disc_ = internal::ReachDisc(geometry.nx(), geometry.ny(), disc_rows_);
+  const int nx = geometry.nx(), W = reach_disc_.words_per_row();
+  const std::vector<uint8_t> outside = outside_feet(access_faces, nx, geometry.ny());
+  for (int y = 0; y < geometry.ny(); ++y)
+    for (int x = 0; x < nx; ++x)
+      if (outside[size_t(y) * nx + x]) outside_rows_[size_t(y) * W + x / 64] |= 1ull << (x % 64);
 }
 
 void SupportFilter::apply(const BitGrid& possible_foot, BitGrid& unobserved) {
   const int nx = geometry_.nx(), ny = geometry_.ny(), nz = geometry_.nz();
+  const int W = passable_.words_per_row();
   select_feet(possible_foot, first_foot_layer_, foot_layers_, legs_rule_, feet_);
-  std::copy(outside_feet_.begin(), outside_feet_.end(), foot_.begin());
+  // Foot map (bit rows over y): the columns on side access faces, and every column holding a
+  // possible foot; dilated by the reach disc.
+  std::copy(outside_rows_.begin(), outside_rows_.end(), foot_rows_.begin());
   for (int z = first_foot_layer_; z < foot_layers_; ++z)
     for (int y = 0; y < ny; ++y) {
-      const uint64_t* row = feet_.row(y, z);
-      for (int w = 0; w < feet_.words_per_row(); ++w) {
-        uint64_t bits = row[w];
-        while (bits) {
-          const int x = w * 64 + std::countr_zero(bits);
-          foot_[size_t(y) * nx + x] = 1;
-          bits &= bits - 1;
+      const uint64_t* f = feet_.row(y, z);
+      uint64_t* d = &foot_rows_[size_t(y) * W];
+      for (int w = 0; w < W; ++w) d[w] |= f[w];
+    }
+  reach_disc_.apply(foot_rows_.data(), reach_rows_.data());
+  for (int y = 0; y < ny; ++y)
+    for (int x = 0; x < nx; ++x) reach_[size_t(y) * nx + x] = uint8_t((reach_rows_[size_t(y) * W + x / 64] >> (x % 64)) & 1u);
+  // One pass: body voxels (possibly a person, in a column within reach of a possible foot),
+  // the seeds (the possible feet, and wherever an arm of someone outside can come in: the
+  // access-face layers), and the body voxels not reached yet.
+  for_layers(nz, ny, W, [&](int z0, int z1) {
+    for (int z = z0; z < z1; ++z)
+      for (int y = 0; y < ny; ++y) {
+        const uint64_t* keep = &reach_rows_[size_t(y) * W];
+        const uint64_t *pf = possible_foot.row(y, z), *un = unobserved.row(y, z), *fl = face_layers_.row(y, z),
+                       *ft = feet_.row(y, z);
+        uint64_t *p = passable_.row(y, z), *sd = seeds_.row(y, z), *rm = remaining_.row(y, z);
+        for (int w = 0; w < W; ++w) {
+          p[w] = (pf[w] | un[w]) & keep[w];
+          sd[w] = (fl[w] & p[w]) | ft[w];
+          rm[w] = p[w] & ~sd[w];
         }
       }
-    }
-  // Dilate the 2-D foot map by the reach disc (row by row: an interval per disc row).
-  std::fill(reach_.begin(), reach_.end(), 0);
-  for (int y = 0; y < ny; ++y)
-    for (int x = 0; x < nx; ++x) {
-      if (!foot_[size_t(y) * nx + x]) continue;
-      for (const auto& [dy, half] : disc_rows_) {
-        const int yy = y + dy;
-        if (yy < 0 || yy >= ny) continue;
-        uint8_t* r = &reach_[size_t(yy) * nx];
-        std::fill(r + std::max(0, x - half), r + std::min(nx, x + half + 1), uint8_t(1));
+  });
+  // Grow through body voxels, one 26-step per round; the seed is the path's first voxel.
+  last_rounds_ = growth_.grow(seeds_, remaining_, steps_ - 1);
+  // Reached: the seeds and the body voxels the growth took out of remaining_.
+  for_layers(nz, ny, W, [&](int z0, int z1) {
+    for (int z = z0; z < z1; ++z)
+      for (int y = 0; y < ny; ++y) {
+        const uint64_t *p = passable_.row(y, z), *sd = seeds_.row(y, z), *rm = remaining_.row(y, z);
+        uint64_t* un = unobserved.row(y, z);
+        for (int w = 0; w < W; ++w) un[w] &= sd[w] | (p[w] & ~rm[w]);
       }
-    }
-  // Body voxels: possibly a person, in a column within reach of a possible foot.
-  passable_.copy_from(possible_foot);
-  passable_ |= unobserved;
-  for (int y = 0; y < ny; ++y) {
-    const uint8_t* r = &reach_[size_t(y) * nx];
-    for (int w = 0; w < passable_.words_per_row(); ++w) {
-      uint64_t keep = 0;
-      for (int b = 0; b < 64 && w * 64 + b < nx; ++b) keep |= uint64_t(r[w * 64 + b]) << b;
-      for (int z = 0; z < nz; ++z) passable_.row(y, z)[w] &= keep;
-    }
-  }
-  // Grow from the possible feet, and from wherever an arm of someone outside can come in
-  // (the access-face layers), through body voxels, one 26-step per round.
-  reached_.copy_from(face_layers_);
-  reached_ &= passable_;
-  reached_ |= feet_;
-  frontier_.copy_from(reached_);
-  for (int k = 1; k < steps_ && frontier_.any(); ++k) {
-    dilate_cube(frontier_, 1, tmp_, next_);
-    next_ &= passable_;
-    next_.and_not(reached_);
-    reached_ |= next_;
-    std::swap(frontier_, next_);  // no copy: next_ is overwritten by the next dilation
-  }
-  unobserved &= reached_;
+  });
 }
 
 void support_filter_reference(const BitGrid& possible_foot, const PeopleConfig& people,

@@ -33,6 +33,7 @@
 #include <span>
 #include <vector>
 
+#include "background/internal/support_kernels.hpp"
 #include "core/bit_grid.hpp"
 #include "core/workcell_config.hpp"
 
@@ -49,6 +50,7 @@ class SupportFilter {
   // possible_foot | unobserved. unobserved may alias possible_foot. No allocation.
   void apply(const BitGrid& possible_foot, BitGrid& unobserved);
   int body_path_steps() const { return steps_; }
+  int last_rounds() const { return last_rounds_; }  // growth rounds the last apply() ran (diagnostics)
 
   int first_foot_layer() const { return first_foot_layer_; }  // 1: the floor's own layer is skipped
   int foot_layers() const { return foot_layers_; }            // one past the last foot layer
@@ -60,12 +62,16 @@ class SupportFilter {
   int first_foot_layer_ = 0;
   int foot_layers_ = 1;
   std::vector<std::pair<int, int>> disc_rows_;  // (dy, half-width in x)
-  std::vector<uint8_t> foot_;                   // nx * ny
   std::vector<uint8_t> reach_;                  // nx * ny
   int steps_ = 1;
+  int last_rounds_ = 0;
   bool legs_rule_ = false;
-  std::vector<uint8_t> outside_feet_;           // nx * ny: columns on side access faces (all with z_max)
-  BitGrid passable_, reached_, frontier_, next_, tmp_, feet_, face_layers_;
+  // Bit rows over y (words_per_row words each): possible-foot columns, columns on side access
+  // faces (all with z_max), and their reach-disc dilation.
+  std::vector<uint64_t> foot_rows_, outside_rows_, reach_rows_;
+  BitGrid passable_, seeds_, remaining_, feet_, face_layers_;
+  internal::ReachDisc reach_disc_;
+  internal::GeodesicGrowth growth_;
 };
 
 // The first foot layer: the lowest layer above people.floor_clearance_m (at most the last
@@ -75,6 +81,8 @@ int first_foot_layer(const PeopleConfig& people, const GridGeometry& geometry);
 // The possible feet (exposed for tests): possible voxels of layers [first, end), with the legs
 // rule only those in a 2 x 2 block of possible voxels of their layer.
 void select_feet(const BitGrid& possible, int first, int end, bool legs_rule, BitGrid& feet);
+// Reference twin of select_feet: voxel by voxel (tests only).
+void select_feet_reference(const BitGrid& possible, int first, int end, bool legs_rule, BitGrid& feet);
 
 // Reference twin: per unobserved voxel, search the disc for a foot voxel (slow; tests).
 void support_filter_reference(const BitGrid& possible_foot, const PeopleConfig& people,
