@@ -376,41 +376,32 @@ void Scene::evaluate(const RTCRayHit& rh, const Entry& e, Hit& hit, bool with_lo
   hit.normal_world = n;
 }
 
-bool Scene::intersect(const Vec3d& org, const Vec3d& dir, double tnear, double tfar, float time, Hit& hit,
-                      bool with_local) const {
+bool Scene::trace(RTCScene scene, const Vec3d& org, const Vec3d& dir, double tnear, double tfar, float time,
+                  const Entry* entry, Hit& hit, bool with_local) const {
   RTCIntersectContext ctx;
   rtcInitIntersectContext(&ctx);
   RTCRayHit rh;
   init_ray(rh, org, dir, tnear, tfar, time);
-  rtcIntersect1(top_, &ctx, &rh);
+  rtcIntersect1(scene, &ctx, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
-  evaluate(rh, entry_of(rh), hit, with_local);
+  evaluate(rh, entry ? *entry : entry_of(rh), hit, with_local);
   return true;
+}
+
+bool Scene::intersect(const Vec3d& org, const Vec3d& dir, double tnear, double tfar, float time, Hit& hit,
+                      bool with_local) const {
+  return trace(top_, org, dir, tnear, tfar, time, nullptr, hit, with_local);
 }
 
 bool Scene::intersect_static(const Vec3d& org, const Vec3d& dir, double tnear, double tfar, Hit& hit,
                              bool with_local) const {
-  RTCIntersectContext ctx;
-  rtcInitIntersectContext(&ctx);
-  RTCRayHit rh;
-  init_ray(rh, org, dir, tnear, tfar, 0.0f);
-  rtcIntersect1(static_, &ctx, &rh);
-  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
   static const Entry kStatic{Entry::static_scene, -1, 0};
-  evaluate(rh, kStatic, hit, with_local);
-  return true;
+  return trace(static_, org, dir, tnear, tfar, 0.0f, &kStatic, hit, with_local);
 }
 
 bool Scene::intersect_dynamic(const Vec3d& org, const Vec3d& dir, double tnear, double tfar, float time, Hit& hit,
                               bool with_local) const {
-  RTCIntersectContext ctx;
-  rtcInitIntersectContext(&ctx);
-  RTCRayHit rh;
-  init_ray(rh, org, dir, tnear, tfar, time);
-  rtcIntersect1(dynamic_, &ctx, &rh);
-  if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return false;
-  evaluate(rh, entry_of(rh), hit, with_local);
-  return true;
+  return trace(dynamic_, org, dir, tnear, tfar, time, nullptr, hit, with_local);
 }
 
 bool Scene::may_meet_dynamic(const Vec3d& org, const Vec3d& dir, double tnear, double tfar) const {

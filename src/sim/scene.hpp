@@ -111,6 +111,10 @@ class Scene {
   // What the hit of a ray traced in top_ or dynamic_ (whose geometry ids agree) stands for.
   const Entry& entry_of(const RTCRayHit& rh) const;
   void evaluate(const RTCRayHit& rh, const Entry& e, Hit& hit, bool with_local) const;
+  // First hit in `scene` (one of top_, static_, dynamic_); `entry`: the hit's entry, or null
+  // to look it up by geometry id.
+  bool trace(RTCScene scene, const Vec3d& org, const Vec3d& dir, double tnear, double tfar, float time,
+             const Entry* entry, Hit& hit, bool with_local) const;
   Pose3d interpolate(const Pose3d& a, const Pose3d& b, float time) const;
 
   RTCDevice device_ = nullptr;

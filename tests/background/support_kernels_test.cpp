@@ -6,26 +6,19 @@
 
 #include "background/internal/support_kernels.hpp"
 #include "background/support.hpp"
+#include "background/test_helpers.hpp"
 
 using namespace cellguard;
 using namespace cellguard::background;
 
 namespace {
 
-BitGrid random_grid(const GridGeometry& g, double share, std::mt19937& rng) {
-  BitGrid out(g);
-  std::bernoulli_distribution on(share);
-  for (int z = 0; z < g.nz(); ++z)
-    for (int y = 0; y < g.ny(); ++y)
-      for (int x = 0; x < g.nx(); ++x)
-        if (on(rng)) out.set(x, y, z);
-  return out;
-}
+using cellguard::background::testing::random_grid;
 
 // Random passable space and seeds; one GeodesicGrowth per geometry is reused across trials,
 // as SupportFilter reuses its own every cycle. Returns the voxels grown over all trials.
 int64_t compare_growth(uint32_t seed, int trials, int max_dim, int max_nz) {
-  std::mt19937 rng(seed);
+  std::mt19937_64 rng(seed);
   int64_t grown = 0;
   for (int trial = 0; trial < trials; ++trial) {
     std::uniform_int_distribution<int> dim(1, max_dim), dim_z(1, max_nz);
@@ -65,7 +58,7 @@ TEST(SupportKernels, GeodesicGrowthMatchesReferenceAcrossWords) {
 
 TEST(SupportKernels, GeodesicGrowthMatchesReferenceOnGridsSplitOverThreads) {
   // Large enough for the rounds to be split into layer chunks run with TBB.
-  std::mt19937 rng(7);
+  std::mt19937_64 rng(7);
   for (int trial = 0; trial < 3; ++trial) {
     const GridGeometry g(Vec3d::Zero(), Vec3d(130 + trial * 30, 128, 64 + trial) * 0.05, 0.05);
     internal::GeodesicGrowth growth(g);
@@ -106,7 +99,7 @@ TEST(SupportKernels, GeodesicGrowthStopsWhenTheFrontierIsEmpty) {
 }
 
 TEST(SupportKernels, ReachDiscMatchesReference) {
-  std::mt19937 rng(11);
+  std::mt19937_64 rng(11);
   for (int trial = 0; trial < 60; ++trial) {
     const int nx = std::uniform_int_distribution<int>(1, 200)(rng), ny = std::uniform_int_distribution<int>(1, 90)(rng);
     const int r = std::uniform_int_distribution<int>(0, 30)(rng);
@@ -139,7 +132,7 @@ TEST(SupportKernels, ReachDiscMatchesReference) {
 }
 
 TEST(SupportKernels, SelectFeetMatchesReference) {
-  std::mt19937 rng(13);
+  std::mt19937_64 rng(13);
   for (int trial = 0; trial < 60; ++trial) {
     std::uniform_int_distribution<int> dim(1, 150);
     const GridGeometry g(Vec3d::Zero(), Vec3d(dim(rng), dim(rng) % 40 + 1, 8) * 0.05, 0.05);

@@ -52,6 +52,25 @@ using v4f = float __attribute__((vector_size(16)));
 using v4i = int __attribute__((vector_size(16)));
 }  // namespace
 
+// Calls mark(cos, sin) for the angles lo + i step, i = 0..n, by two interleaved recurrences
+// (even and odd samples, each advancing by two steps), which halve the loop-carried latency.
+// mark_rotation and mark_rotation_column share it, so their angles are bit-identical.
+template <class Mark>
+inline void for_each_rotation(double cos_lo, double sin_lo, double cos_step, double sin_step, int n, Mark&& mark) {
+  const double cos2 = cos_step * cos_step - sin_step * sin_step, sin2 = 2.0 * sin_step * cos_step;
+  double C0 = cos_lo, S0 = sin_lo;
+  double C1 = C0 * cos_step - S0 * sin_step, S1 = S0 * cos_step + C0 * sin_step;
+  int i = 0;
+  for (; i + 1 <= n; i += 2) {
+    mark(C0, S0);
+    mark(C1, S1);
+    const double C0n = C0 * cos2 - S0 * sin2, C1n = C1 * cos2 - S1 * sin2;
+    S0 = S0 * cos2 + C0 * sin2, S1 = S1 * cos2 + C1 * sin2;
+    C0 = C0n, C1 = C1n;
+  }
+  if (i == n) mark(C0, S0);
+}
+
 void SampleMarker::mark_rotation(const ArcFrame& f, double cos_lo, double sin_lo, double cos_step, double sin_step,
                                  int n) {
   const v4f F0 = {float(f.F0.x()), float(f.F0.y()), float(f.F0.z()), 0.f};
@@ -75,20 +94,7 @@ void SampleMarker::mark_rotation(const ArcFrame& f, double cos_lo, double sin_lo
     lo = lo < v ? lo : v;
     hi = hi > v ? hi : v;
   };
-  // Two interleaved recurrences (even and odd samples, each advancing by two steps) halve
-  // the loop-carried latency.
-  const double cos2 = cos_step * cos_step - sin_step * sin_step, sin2 = 2.0 * sin_step * cos_step;
-  double C0 = cos_lo, S0 = sin_lo;
-  double C1 = C0 * cos_step - S0 * sin_step, S1 = S0 * cos_step + C0 * sin_step;
-  int i = 0;
-  for (; i + 1 <= n; i += 2) {
-    mark(C0, S0);
-    mark(C1, S1);
-    const double C0n = C0 * cos2 - S0 * sin2, C1n = C1 * cos2 - S1 * sin2;
-    S0 = S0 * cos2 + C0 * sin2, S1 = S1 * cos2 + C1 * sin2;
-    C0 = C0n, C1 = C1n;
-  }
-  if (i == n) mark(C0, S0);
+  for_each_rotation(cos_lo, sin_lo, cos_step, sin_step, n, mark);
   state_.samples += n + 1;
   state_.outside += outside;
   for (int a = 0; a < 3; ++a) state_.lo[size_t(a)] = lo[a], state_.hi[size_t(a)] = hi[a];
@@ -120,19 +126,7 @@ void SampleMarker::mark_rotation_column(const ArcFrame& f, double cos_lo, double
     for (int k = 0; k < nzs; ++k) words[(int64_t(y) + nyi * zs[k]) * wpr + (x >> 6)] |= bit;
     lx = std::min(lx, x), ly = std::min(ly, y), hx = std::max(hx, x), hy = std::max(hy, y);
   };
-  // The same two interleaved recurrences as mark_rotation (bit-identical angles).
-  const double cos2 = cos_step * cos_step - sin_step * sin_step, sin2 = 2.0 * sin_step * cos_step;
-  double C0 = cos_lo, S0 = sin_lo;
-  double C1 = C0 * cos_step - S0 * sin_step, S1 = S0 * cos_step + C0 * sin_step;
-  int i = 0;
-  for (; i + 1 <= n; i += 2) {
-    mark(C0, S0);
-    mark(C1, S1);
-    const double C0n = C0 * cos2 - S0 * sin2, C1n = C1 * cos2 - S1 * sin2;
-    S0 = S0 * cos2 + C0 * sin2, S1 = S1 * cos2 + C1 * sin2;
-    C0 = C0n, C1 = C1n;
-  }
-  if (i == n) mark(C0, S0);
+  for_each_rotation(cos_lo, sin_lo, cos_step, sin_step, n, mark);  // the same angles as mark_rotation
   state_.samples += int64_t(n + 1) * nzs;
   state_.outside += outside;
   if (hx >= lx) {
