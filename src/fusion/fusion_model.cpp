@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "core/config_error.hpp"
+#include "fusion/internal/integrators.hpp"
 #include "sensors/camera_model.hpp"
 #include "sensors/noise_model.hpp"
 
@@ -127,6 +128,7 @@ FusionModel::FusionModel(const WorkcellConfig& cfg, const FusionModelOptions& op
     block_center_[size_t(i)] = ((lo_m + hi_m) * 0.5).cast<float>();
     block_half_[size_t(i)] = ((hi_m - lo_m) * 0.5).cast<float>();
   }
+  for (int i = 0; i < sensor_count(); ++i) sensors_[size_t(i)].projective = internal::projective_view(*this, i);
 }
 
 }  // namespace cellguard::fusion

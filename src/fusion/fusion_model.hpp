@@ -8,10 +8,12 @@
 // bit-identical whatever the order or grouping of the sum (the paper's hierarchical,
 // parallel fusion). The configured log-odds are rounded to the nearest unit (0.85 -> 27/32
 // = 0.84375, -0.4 -> -13/32 = -0.40625).
+#include <array>
 #include <cstdint>
 #include <string_view>
 #include <vector>
 
+#include "core/bit_grid.hpp"
 #include "core/grid_geometry.hpp"
 #include "core/workcell_config.hpp"
 #include "sensors/mixed_pixel_filter.hpp"
@@ -66,6 +68,27 @@ struct PyramidLayout {
   int levels() const { return int(width.size()); }
 };
 
+// The projective integrator's static view of the grid from one sensor: sensors do not
+// move, so what a block or voxel projects to is computed once, with the model
+// (internal/projective.cpp, the same arithmetic the per-cycle reference rule uses).
+struct ProjectiveView {
+  enum class Reach : uint8_t {
+    outside,       // behind the camera or outside the field of view: always unknown
+    camera_plane,  // reaches the image plane: always decided voxel by voxel
+    in_view,
+  };
+  struct Block {
+    float z_near = 0, z_far = 0;        // camera-frame depth of its near and far side
+    std::array<int32_t, 4> cells{};     // pyramid cells covering its footprint (clipped to the image)
+    Reach reach = Reach::outside;
+    bool inside = false;                // the footprint lies entirely inside the image
+  };
+  std::vector<Block> blocks;            // per block of the model
+  // Voxels whose footprint lies inside the image (and in front of the image plane): the
+  // only ones the per-voxel rule can free.
+  BitGrid voxel_inside;
+};
+
 // Everything the integrators need about one sensor, in float for the kernels.
 struct SensorFusionModel {
   SensorConfig config;
@@ -86,6 +109,7 @@ struct SensorFusionModel {
   // size and fx fy cx cy) to the raw pixel it shows, -1 outside. Empty: no distortion.
   std::vector<int32_t> rectify_map;
   PyramidLayout pyramid;
+  ProjectiveView projective;
 };
 
 class FusionModel {

@@ -4,6 +4,7 @@
 // and a window of 2^k pixels (overlapping cells), so four reads answer "min (max) over
 // every pixel a voxel could cover" with little slack.
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cstdint>
 
@@ -31,6 +32,25 @@ struct PyramidView {
     const int ia = i0 >> s, ib = std::max(ia, (i1 >> s) - 1);
     const int ja = j0 >> s, jb = std::max(ja, (j1 >> s) - 1);
     return op(op(level[ja * w + ia], level[ja * w + ib]), op(level[jb * w + ia], level[jb * w + ib]));
+  }
+  // The four cells reduce() reads, as offsets into `cells`, in its order ([ja][ia],
+  // [ja][ib], [jb][ia], [jb][ib]); one pixel gives its level-0 cell four times. The level
+  // search starts where the footprint surely spans more than 3 cells on every finer level
+  // (a - b >= 4 * 2^s there), so it reaches the same level as reduce()'s loop.
+  static std::array<int32_t, 4> footprint_cells(const PyramidLayout& L, int i0, int i1, int j0, int j1) {
+    if (i0 == i1 && j0 == j1) {
+      const int32_t c = int32_t(int64_t(j0) * L.width[0] + i0);
+      return {c, c, c, c};
+    }
+    int s = std::max(0, int(std::bit_width(unsigned(std::max(i1 - i0, j1 - j0)))) - 2);
+    while ((i1 >> s) - (i0 >> s) > 3 || (j1 >> s) - (j0 >> s) > 3) ++s;
+    const size_t k = size_t(std::min(s + 1, L.levels() - 1));
+    s = int(k) - 1;
+    const int64_t base = L.offset[k], w = L.width[k];
+    const int ia = i0 >> s, ib = std::max(ia, (i1 >> s) - 1);
+    const int ja = j0 >> s, jb = std::max(ja, (j1 >> s) - 1);
+    return {int32_t(base + ja * w + ia), int32_t(base + ja * w + ib), int32_t(base + jb * w + ia),
+            int32_t(base + jb * w + ib)};
   }
   float min(int i0, int i1, int j0, int j1) const {
     return reduce(i0, i1, j0, j1, [](float a, float b) { return std::min(a, b); });

@@ -12,10 +12,16 @@ namespace cellguard::fusion::internal {
 // occupied limits d -+ band(d) and their min / max pyramids.
 void preprocess(const SensorFusionModel& sensor, const DepthFrame& frame, SensorBuffers& buf);
 
+// The static per-sensor tables of the projective integrator (built by FusionModel).
+ProjectiveView projective_view(const FusionModel& model, int sensor);
+
 struct ProjectiveOptions {
   // Classify whole blocks when their footprint decides them (the fast path); false runs
   // the per-voxel rule everywhere (the simple twin the tests compare against).
   bool block_shortcuts = true;
+  // The fast kernels (precomputed views, rows of voxels, deduplicated splat stores);
+  // false runs their simple twins, which give the same bits (tests compare them).
+  bool fast_kernels = true;
 };
 void integrate_projective(const FusionModel& model, std::span<const int> active, FusionBuffers& buffers,
                           const ProjectiveOptions& options = {});

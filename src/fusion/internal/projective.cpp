@@ -11,12 +11,22 @@
 // footprint is entirely free or entirely behind every surface; only blocks that straddle
 // a surface or the frustum edge run the per-voxel rule. A block whose uniform content did
 // not change since the last cycle is not rewritten.
+//
+// Fast kernels (ProjectiveOptions::fast_kernels, the default), each with its simple twin
+// below it and the same bits (tests/fusion/fusion_fast_kernels_test.cpp): the geometry of
+// every block and voxel is static (sensors do not move), so the model holds each block's
+// depth range and pyramid cells and each voxel's "footprint inside the image" bit
+// (ProjectiveView); a mixed block runs its rows of voxels with the projection written
+// over arrays (the compiler vectorises it) and reads the pyramid only for voxels inside
+// the image; the splat skips stores that repeat the previous one.
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
 #include <array>
 #include <atomic>
+#include <bit>
 #include <cmath>
+#include <cstring>
 
 #include "fusion/internal/depth_pyramid.hpp"
 #include "fusion/internal/integrators.hpp"
@@ -38,11 +48,14 @@ struct Kernel {
   float min_share = 1.0f;
   PyramidView free_returns_pyr;
   const int32_t* returns_sat = nullptr;
+  int levels = 0;     // pyramid levels, their widths and offsets (PyramidLayout)
+  std::array<int64_t, 32> level_width{}, level_offset{};
   Vec3f c000;         // camera-frame centre of voxel (0,0,0)
   Vec3f ex, ey, ez;   // camera-frame step per voxel along world x, y, z
 };
 
-Kernel make_kernel(const FusionModel& m, int sensor, const SensorBuffers& buf) {
+// The geometry of sensor `sensor`; with buffers, also this cycle's pyramids.
+Kernel make_kernel(const FusionModel& m, int sensor, const SensorBuffers* buffers) {
   const SensorFusionModel& s = m.sensor(sensor);
   Kernel k;
   k.R = s.R_sensor_world;
@@ -50,13 +63,21 @@ Kernel make_kernel(const FusionModel& m, int sensor, const SensorBuffers& buf) {
   k.fx = s.fx, k.fy = s.fy, k.cx = s.cx, k.cy = s.cy;
   k.W = s.width, k.H = s.height;
   k.voxel_half = s.voxel_half_extent;
-  k.free_pyr = {&s.pyramid, buf.free_limit.data()};
-  k.occ_pyr = {&s.pyramid, buf.occ_limit.data()};
-  if (!buf.returns_sat.empty()) {
-    k.share_rule = true;
-    k.min_share = float(m.config().free_min_return_share);
-    k.free_returns_pyr = {&s.pyramid, buf.free_limit_returns.data()};
-    k.returns_sat = buf.returns_sat.data();
+  k.levels = std::min(s.pyramid.levels(), int(k.level_width.size()));
+  for (int l = 0; l < k.levels; ++l) {
+    k.level_width[size_t(l)] = s.pyramid.width[size_t(l)];
+    k.level_offset[size_t(l)] = s.pyramid.offset[size_t(l)];
+  }
+  if (buffers) {
+    const SensorBuffers& buf = *buffers;
+    k.free_pyr = {&s.pyramid, buf.free_limit.data()};
+    k.occ_pyr = {&s.pyramid, buf.occ_limit.data()};
+    if (!buf.returns_sat.empty()) {
+      k.share_rule = true;
+      k.min_share = float(m.config().free_min_return_share);
+      k.free_returns_pyr = {&s.pyramid, buf.free_limit_returns.data()};
+      k.returns_sat = buf.returns_sat.data();
+    }
   }
   const GridGeometry& g = m.grid();
   const float vs = float(g.voxel_size_m());
@@ -115,6 +136,14 @@ inline bool voxel_free(const Kernel& k, const Vec3f& c) {
 
 enum class BlockClass { unknown, free, mixed };
 
+// Block b in the camera frame: centre c and half extents h (shared by the reference
+// classification and the static view, so both see the same floats).
+inline void block_in_camera(const FusionModel& m, const Kernel& k, int64_t b, Vec3f& c, Vec3f& h) {
+  c = k.R * m.block_center_world(b) + k.t;
+  h = k.R.cwiseAbs() * m.block_half_extent_world(b);
+}
+
+// The reference block classification (geometry and pyramid reads every cycle).
 BlockClass classify_block(const Kernel& k, const Vec3f& c, const Vec3f& h) {
   if (c.z() + h.z() <= kMinDepth) return BlockClass::unknown;  // behind the camera
   Window w;
@@ -130,6 +159,17 @@ BlockClass classify_block(const Kernel& k, const Vec3f& c, const Vec3f& h) {
   return BlockClass::mixed;
 }
 
+// The same decision from the block's static view: two reads of four cells.
+inline BlockClass classify_block_fast(const ProjectiveView::Block& v, const float* occ, const float* free) {
+  if (v.reach == ProjectiveView::Reach::outside) return BlockClass::unknown;
+  if (v.reach == ProjectiveView::Reach::camera_plane) return BlockClass::mixed;
+  const auto& c = v.cells;
+  if (v.z_near > std::max(std::max(occ[c[0]], occ[c[1]]), std::max(occ[c[2]], occ[c[3]]))) return BlockClass::unknown;
+  if (v.inside && v.z_far < std::min(std::min(free[c[0]], free[c[1]]), std::min(free[c[2]], free[c[3]])))
+    return BlockClass::free;
+  return BlockClass::mixed;
+}
+
 struct BlockSpan {
   Vec3i lo, hi;
 };
@@ -140,6 +180,12 @@ BlockSpan block_span(const FusionModel& m, int64_t b) {
   return {lo, (lo.array() + B).min(m.grid().dims().array())};
 }
 
+// Camera-frame centre of the first voxel of row (y, z) from x = x0; the row's next voxels
+// follow by c += ex (both the reference and the fast rows step exactly so).
+inline Vec3f row_start(const Kernel& k, int x0, int y, int z) {
+  return k.c000 + k.ex * float(x0) + k.ey * float(y) + k.ez * float(z);
+}
+
 void fill_block(const GridGeometry& g, const BlockSpan& s, int8_t value, int8_t* ev) {
   for (int z = s.lo.z(); z < s.hi.z(); ++z)
     for (int y = s.lo.y(); y < s.hi.y(); ++y) {
@@ -148,22 +194,104 @@ void fill_block(const GridGeometry& g, const BlockSpan& s, int8_t value, int8_t*
     }
 }
 
+// The reference per-voxel pass over a block.
 void per_voxel_block(const GridGeometry& g, const Kernel& k, const BlockSpan& s, int8_t free_units, int8_t* ev) {
   for (int z = s.lo.z(); z < s.hi.z(); ++z)
     for (int y = s.lo.y(); y < s.hi.y(); ++y) {
       int8_t* row = ev + g.index(0, y, z);
-      Vec3f c = k.c000 + k.ex * float(s.lo.x()) + k.ey * float(y) + k.ez * float(z);
+      Vec3f c = row_start(k, s.lo.x(), y, z);
       for (int x = s.lo.x(); x < s.hi.x(); ++x, c += k.ex) row[x] = voxel_free(k, c) ? free_units : int8_t(0);
+    }
+}
+
+// The per-voxel rule for a voxel whose footprint [i0, i1] x [j0, j1] lies in the image and
+// whose far side is at depth z_far (voxel_free after its inside-the-image test), without
+// branches: near surfaces and view edges make the outcome unpredictable. The pyramid
+// cells are those of PyramidView::footprint_cells (test FootprintCellsAreTheCellsReduceReads):
+// the level search needs at most one step past s0 (the footprint spans < 2 cells there),
+// and a one-pixel footprint reads level 0 (stride 1), which the same formulas give.
+template <bool kShareRule>
+inline bool footprint_free(const Kernel& k, float z_far, int i0, int i1, int j0, int j1) {
+  const float* cells = kShareRule ? k.free_returns_pyr.cells : k.free_pyr.cells;
+  const int s0 = std::max(0, int(std::bit_width(unsigned(std::max(i1 - i0, j1 - j0)))) - 2);
+  const int s1 = s0 + int((i1 >> s0) - (i0 >> s0) > 3 || (j1 >> s0) - (j0 >> s0) > 3);
+  const bool one_pixel = i0 == i1 && j0 == j1;
+  const int level = one_pixel ? 0 : std::min(s1 + 1, k.levels - 1);
+  const int s = std::max(level - 1, 0);
+  const int64_t w = k.level_width[size_t(level)];
+  const float* base = cells + k.level_offset[size_t(level)];
+  const int ia = i0 >> s, ib = std::max(ia, (i1 >> s) - 1);
+  const int ja = j0 >> s, jb = std::max(ja, (j1 >> s) - 1);
+  const float lim = std::min(std::min(base[ja * w + ia], base[ja * w + ib]), std::min(base[jb * w + ia], base[jb * w + ib]));
+  if constexpr (!kShareRule) {
+    return z_far < lim;
+  } else {
+    const int pixels = (i1 - i0 + 1) * (j1 - j0 + 1);
+    const int returns = returns_in(k, i0, i1, j0, j1);
+    return bool(int(z_far < lim) & int(returns >= 1) & int(float(returns) >= k.min_share * float(pixels)));
+  }
+}
+
+// The fast per-voxel pass: rows of voxels, the voxels outside the image (static) skipped,
+// the projection of the others written over arrays so that it vectorises. Per voxel the
+// same operations as window_of / voxel_free in the same order: the same bits.
+template <bool kShareRule>
+void per_voxel_block_fast(const GridGeometry& g, const Kernel& k, const BitGrid& inside, const BlockSpan& s,
+                          int8_t free_units, int8_t* ev) {
+  constexpr int kMax = 64;  // block_voxels <= 64 (FusionModel)
+  alignas(32) float cx[kMax], cy[kMax], cz[kMax], wi0[kMax], wi1[kMax], wj0[kMax], wj1[kMax], zfar[kMax];
+  const int n = s.hi.x() - s.lo.x();
+  const uint64_t row_mask = n >= 64 ? ~0ull : (1ull << n) - 1;
+  const float hx = k.voxel_half.x(), hy = k.voxel_half.y(), hz = k.voxel_half.z();
+  for (int z = s.lo.z(); z < s.hi.z(); ++z)
+    for (int y = s.lo.y(); y < s.hi.y(); ++y) {
+      int8_t* row = ev + g.index(s.lo.x(), y, z);
+      // Blocks start at multiples of block_voxels (a power of two <= 64): one word.
+      const uint64_t bits = (inside.row(y, z)[s.lo.x() >> 6] >> (s.lo.x() & 63)) & row_mask;
+      if (!bits) {
+        std::memset(row, 0, size_t(n));
+        continue;
+      }
+      const int len = 64 - std::countl_zero(bits);  // voxels [0, len) need their centre
+      Vec3f c = row_start(k, s.lo.x(), y, z);
+      for (int i = 0; i < len; ++i, c += k.ex) cx[i] = c.x(), cy[i] = c.y(), cz[i] = c.z();
+      for (int i = 0; i < len; ++i) {  // window_of
+        const float zn = cz[i] - hz;
+        const float inv_z = 1.0f / cz[i], inv_n = 1.0f / zn;
+        const float xz = cx[i] * inv_z, yz = cy[i] * inv_z;
+        const float u = k.fx * xz + k.cx, v = k.fy * yz + k.cy;
+        const float du = k.fx * (hx + std::abs(xz) * hz) * inv_n;
+        const float dv = k.fy * (hy + std::abs(yz) * hz) * inv_n;
+        wi0[i] = u - du + 0.5f;
+        wi1[i] = u + du + 0.5f;
+        wj0[i] = v - dv + 0.5f;
+        wj1[i] = v + dv + 0.5f;
+        zfar[i] = cz[i] + hz;
+      }
+      for (int i = 0; i < n; ++i) {
+        // Voxels outside the image read pixel 0 (converting their window could overflow).
+        const bool in = (bits >> i) & 1;
+        const int i0 = in ? int(wi0[i]) : 0, i1 = in ? int(wi1[i]) : 0;
+        const int j0 = in ? int(wj0[i]) : 0, j1 = in ? int(wj1[i]) : 0;
+        const bool free = in & footprint_free<kShareRule>(k, zfar[i], i0, i1, j0, j1);
+        row[i] = int8_t(free_units & -int8_t(free));
+      }
     }
 }
 
 void integrate_block(const FusionModel& m, const Kernel& k, int sensor, int64_t b, SensorBuffers& buf,
                      const ProjectiveOptions& opt) {
   const GridGeometry& g = m.grid();
-  const int8_t free_units = m.sensor(sensor).free_units;
-  const Vec3f c = k.R * m.block_center_world(b) + k.t;
-  const Vec3f h = k.R.cwiseAbs() * m.block_half_extent_world(b);
-  const BlockClass cls = opt.block_shortcuts ? classify_block(k, c, h) : BlockClass::mixed;
+  const SensorFusionModel& sm = m.sensor(sensor);
+  const int8_t free_units = sm.free_units;
+  BlockClass cls = BlockClass::mixed;
+  if (opt.block_shortcuts && opt.fast_kernels) {
+    cls = classify_block_fast(sm.projective.blocks[size_t(b)], k.occ_pyr.cells, k.free_pyr.cells);
+  } else if (opt.block_shortcuts) {
+    Vec3f c, h;
+    block_in_camera(m, k, b, c, h);
+    cls = classify_block(k, c, h);
+  }
   uint8_t& state = buf.block_state[size_t(b)];
   const BlockSpan span = block_span(m, b);
   int8_t* ev = buf.evidence.data();
@@ -173,12 +301,20 @@ void integrate_block(const FusionModel& m, const Kernel& k, int sensor, int64_t 
     state = uint8_t(want);
     return;
   }
-  per_voxel_block(g, k, span, free_units, ev);
+  if (!opt.fast_kernels)
+    per_voxel_block(g, k, span, free_units, ev);
+  else if (k.share_rule)
+    per_voxel_block_fast<true>(g, k, sm.projective.voxel_inside, span, free_units, ev);
+  else
+    per_voxel_block_fast<false>(g, k, sm.projective.voxel_inside, span, free_units, ev);
   state = uint8_t(BlockState::mixed);
 }
 
 // Marks the voxels along pixel row v's hit bands occupied. Rows of one sensor run in
-// parallel and may store the same value into one voxel: relaxed atomic stores.
+// parallel and may store the same value into one voxel: relaxed atomic stores. The fast
+// twin computes the same samples (vectorisable, over arrays) and skips a store that
+// repeats the previous voxel or block of the row.
+template <bool kFast>
 void splat_row(const FusionModel& m, int sensor, int v, SensorBuffers& buf) {
   const SensorFusionModel& s = m.sensor(sensor);
   const GridGeometry& g = m.grid();
@@ -194,6 +330,11 @@ void splat_row(const FusionModel& m, int sensor, int v, SensorBuffers& buf) {
   int8_t* ev = buf.evidence.data();
   uint8_t* states = buf.block_state.data();
   const int8_t occ = s.occupied_units;
+  auto mark = [&](int x, int y, int z) {
+    std::atomic_ref<int8_t>(ev[g.index(x, y, z)]).store(occ, std::memory_order_relaxed);
+    const int64_t blk = (x >> shift) + bdx * ((y >> shift) + bdy * (z >> shift));
+    std::atomic_ref<uint8_t>(states[blk]).store(uint8_t(BlockState::mixed), std::memory_order_relaxed);
+  };
   for (int u = 0; u < s.width; ++u) {
     const float d = depth[u];
     if (!(d > 0.0f)) continue;
@@ -208,14 +349,54 @@ void splat_row(const FusionModel& m, int sensor, int v, SensorBuffers& buf) {
       const Vec3f p = eye_g + r * (d - b + dz * float(i));
       const int x = int(std::floor(p.x())), y = int(std::floor(p.y())), z = int(std::floor(p.z()));
       if (unsigned(x) >= unsigned(nx) || unsigned(y) >= unsigned(ny) || unsigned(z) >= unsigned(nz)) continue;
-      std::atomic_ref<int8_t>(ev[g.index(x, y, z)]).store(occ, std::memory_order_relaxed);
-      const int64_t blk = (x >> shift) + bdx * ((y >> shift) + bdy * (z >> shift));
-      std::atomic_ref<uint8_t>(states[blk]).store(uint8_t(BlockState::mixed), std::memory_order_relaxed);
+      mark(x, y, z);
     }
   }
 }
 
 }  // namespace
+
+ProjectiveView projective_view(const FusionModel& m, int sensor) {
+  const Kernel k = make_kernel(m, sensor, nullptr);
+  const PyramidLayout& L = m.sensor(sensor).pyramid;
+  ProjectiveView view;
+  view.blocks.resize(size_t(m.block_count()));
+  for (int64_t b = 0; b < m.block_count(); ++b) {
+    // classify_block's geometric part, with the same floats.
+    ProjectiveView::Block& out = view.blocks[size_t(b)];
+    Vec3f c, h;
+    block_in_camera(m, k, b, c, h);
+    out.z_near = c.z() - h.z();
+    out.z_far = c.z() + h.z();
+    Window w;
+    if (c.z() + h.z() <= kMinDepth) continue;  // outside
+    if (!window_of(k, c, h, w)) {
+      out.reach = ProjectiveView::Reach::camera_plane;
+      continue;
+    }
+    if (w.i1 < 0.0f || w.i0 >= float(k.W) || w.j1 < 0.0f || w.j0 >= float(k.H)) continue;  // outside
+    out.reach = ProjectiveView::Reach::in_view;
+    out.inside = inside_image(k, w);
+    const int i0 = int(std::max(w.i0, 0.0f)), i1 = int(std::min(w.i1, float(k.W - 1)));
+    const int j0 = int(std::max(w.j0, 0.0f)), j1 = int(std::min(w.j1, float(k.H - 1)));
+    out.cells = PyramidView::footprint_cells(L, i0, i1, j0, j1);
+  }
+  // voxel_free's geometric part, voxel by voxel along the rows of each block.
+  const GridGeometry& g = m.grid();
+  view.voxel_inside = BitGrid(g);
+  for (int64_t b = 0; b < m.block_count(); ++b) {
+    const BlockSpan s = block_span(m, b);
+    for (int z = s.lo.z(); z < s.hi.z(); ++z)
+      for (int y = s.lo.y(); y < s.hi.y(); ++y) {
+        Vec3f c = row_start(k, s.lo.x(), y, z);
+        for (int x = s.lo.x(); x < s.hi.x(); ++x, c += k.ex) {
+          Window w;
+          if (window_of(k, c, k.voxel_half, w) && inside_image(k, w)) view.voxel_inside.set(x, y, z);
+        }
+      }
+  }
+  return view;
+}
 
 void integrate_projective(const FusionModel& m, std::span<const int> active, FusionBuffers& buffers,
                           const ProjectiveOptions& opt) {
@@ -223,7 +404,7 @@ void integrate_projective(const FusionModel& m, std::span<const int> active, Fus
   const int64_t total = int64_t(active.size()) * nb;
   std::array<Kernel, kMaxSensors> kernels;
   for (size_t a = 0; a < active.size(); ++a)
-    kernels[a] = make_kernel(m, active[a], buffers.sensors[size_t(active[a])]);
+    kernels[a] = make_kernel(m, active[a], &buffers.sensors[size_t(active[a])]);
   tbb::parallel_for(tbb::blocked_range<int64_t>(0, total, 8), [&](const tbb::blocked_range<int64_t>& r) {
     for (int64_t t = r.begin(); t != r.end(); ++t) {
       const size_t a = size_t(t / nb);
@@ -240,7 +421,10 @@ void integrate_projective(const FusionModel& m, std::span<const int> active, Fus
     for (int64_t t = r.begin(); t != r.end(); ++t) {
       while (t >= row_start[a + 1]) ++a;
       const int sensor = active[a];
-      splat_row(m, sensor, int(t - row_start[a]), buffers.sensors[size_t(sensor)]);
+      if (opt.fast_kernels)
+        splat_row<true>(m, sensor, int(t - row_start[a]), buffers.sensors[size_t(sensor)]);
+      else
+        splat_row<false>(m, sensor, int(t - row_start[a]), buffers.sensors[size_t(sensor)]);
     }
   });
 }

@@ -1,0 +1,139 @@
+// The projective integrator's fast kernels against their simple twins: the same bits.
+// ProjectiveOptions::fast_kernels = false runs the reference block classification
+// (geometry every cycle), the reference per-voxel rule and the reference splat.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "fusion/internal/depth_pyramid.hpp"
+#include "fusion/internal/integrators.hpp"
+#include "fusion_test_util.hpp"
+
+namespace cellguard {
+namespace {
+
+using fusion::internal::ProjectiveOptions;
+
+// Preprocesses `frames` into both buffers and integrates with the fast kernels into one and
+// the reference twins into the other; the evidence grids and block states must be equal.
+void integrate_both(const fusion::FusionModel& model, const std::vector<DepthFrame>& frames,
+                    fusion::FusionBuffers& fast, fusion::FusionBuffers& slow, bool shortcuts) {
+  std::vector<int> active;
+  for (int i = 0; i < model.sensor_count(); ++i) {
+    fusion::internal::preprocess(model.sensor(i), frames[size_t(i)], fast.sensors[size_t(i)]);
+    fusion::internal::preprocess(model.sensor(i), frames[size_t(i)], slow.sensors[size_t(i)]);
+    active.push_back(i);
+  }
+  fusion::internal::integrate_projective(model, active, fast, {.block_shortcuts = shortcuts, .fast_kernels = true});
+  fusion::internal::integrate_projective(model, active, slow, {.block_shortcuts = shortcuts, .fast_kernels = false});
+}
+
+void expect_same(const fusion::FusionModel& model, const fusion::FusionBuffers& fast,
+                 const fusion::FusionBuffers& slow, const std::string& what) {
+  int64_t observed = 0;
+  for (int i = 0; i < model.sensor_count(); ++i) {
+    const auto& a = fast.evidence(i);
+    const auto& b = slow.evidence(i);
+    int64_t differ = 0;
+    for (int64_t k = 0; k < a.size(); ++k) {
+      differ += a[k] != b[k];
+      observed += b[k] != 0;
+    }
+    EXPECT_EQ(differ, 0) << what << ", sensor " << i;
+    EXPECT_EQ(fast.sensors[size_t(i)].block_state, slow.sensors[size_t(i)].block_state) << what << ", sensor " << i;
+  }
+  EXPECT_GT(observed, 1000) << what;  // the comparison saw something
+}
+
+// Random boxes (some black), random holes in the depth images: stereo-like dropouts.
+synthetic::Scene random_scene(std::mt19937& rng) {
+  std::uniform_real_distribution<double> xy(-1.8, 1.8), size(0.03, 0.8), height(0.05, 1.9);
+  synthetic::Scene s;
+  const int boxes = std::uniform_int_distribution<int>(2, 9)(rng);
+  for (int i = 0; i < boxes; ++i) {
+    const Vec3d lo(xy(rng), xy(rng), 0.0);
+    const Vec3d hi = lo + Vec3d(size(rng), size(rng), height(rng));
+    (i % 4 == 3 ? s.black_boxes : s.boxes).push_back({lo, hi});
+  }
+  return s;
+}
+
+std::vector<DepthFrame> render_with_holes(const WorkcellConfig& c, const synthetic::Scene& scene, double hole_share,
+                                          std::mt19937& rng) {
+  std::vector<DepthFrame> frames;
+  std::bernoulli_distribution hole(hole_share);
+  for (size_t i = 0; i < c.sensors.size(); ++i) {
+    frames.push_back(synthetic::render(c.sensors[i], int(i), scene).frame);
+    Image<float>& depth = frames.back().depth_m;
+    for (int64_t k = 0; k < depth.size(); ++k)
+      if (hole(rng)) depth.data()[k] = 0.0f;
+  }
+  return frames;
+}
+
+TEST(FastKernels, SameBitsAsTheReferenceOnTheDefaultCell) {
+  const auto& frames = fusion_test::default_frames();
+  for (double voxel : {0.05, 0.02, 0.1})
+    for (double share : {0.25, 1.0}) {
+      WorkcellConfig c = default_workcell();
+      set_voxel_size(c, voxel);
+      c.fusion.free_min_return_share = share;
+      const fusion::FusionModel model(c);
+      fusion::FusionBuffers fast(model), slow(model);
+      for (bool shortcuts : {true, false}) {
+        integrate_both(model, frames.frames, fast, slow, shortcuts);
+        expect_same(model, fast, slow,
+                    "voxel " + std::to_string(voxel) + " share " + std::to_string(share) + " shortcuts " +
+                        std::to_string(shortcuts));
+      }
+    }
+}
+
+// Several cycles of random scenes through the same buffers (blocks keep their state from
+// one cycle to the next), other block sizes, random sensor poses and holes.
+TEST(FastKernels, SameBitsAsTheReferenceOverRandomCycles) {
+  std::mt19937 rng(2024);
+  std::uniform_real_distribution<double> pos(-2.5, 2.5), up(0.3, 2.6), look(-1.0, 1.0);
+  for (int trial = 0; trial < 6; ++trial) {
+    WorkcellConfig c = default_workcell();
+    set_voxel_size(c, trial % 2 ? 0.05 : 0.08);
+    c.fusion.free_min_return_share = trial % 3 == 0 ? 1.0 : 0.25;
+    for (size_t i = 0; i < c.sensors.size(); ++i)
+      if ((trial + int(i)) % 2)  // half the sensors elsewhere, some of them inside the cell
+        c.sensors[i].T_world_sensor = look_at({pos(rng), pos(rng), up(rng)}, {look(rng), look(rng), 0.3});
+    fusion::FusionModelOptions opt;
+    opt.block_voxels = std::array{0, 1, 2, 8, 16, 4}[size_t(trial)];
+    const fusion::FusionModel model(c, opt);
+    fusion::FusionBuffers fast(model), slow(model);
+    for (int cycle = 0; cycle < 3; ++cycle) {
+      const auto frames = render_with_holes(c, random_scene(rng), cycle == 1 ? 0.0 : 0.3, rng);
+      integrate_both(model, frames, fast, slow, true);
+      expect_same(model, fast, slow, "trial " + std::to_string(trial) + " cycle " + std::to_string(cycle));
+    }
+  }
+}
+
+// The four cells footprint_cells names are the ones reduce() reads.
+TEST(FastKernels, FootprintCellsAreTheCellsReduceReads) {
+  const fusion::FusionModel model(default_workcell());
+  const fusion::PyramidLayout& L = model.sensor(2).pyramid;  // 512 x 320
+  std::vector<float> cells(size_t(L.cells));
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> val(0.0f, 10.0f);
+  for (float& v : cells) v = val(rng);
+  const fusion::internal::PyramidView view{&L, cells.data()};
+  std::uniform_int_distribution<int> ui(0, L.width[0] - 1), vj(0, L.height[0] - 1), span(0, 80);
+  for (int trial = 0; trial < 20000; ++trial) {
+    const int i0 = ui(rng), j0 = vj(rng);
+    const int i1 = std::min(L.width[0] - 1, i0 + (trial % 3 ? span(rng) % 9 : span(rng)));
+    const int j1 = std::min(L.height[0] - 1, j0 + (trial % 3 ? span(rng) % 9 : span(rng)));
+    const auto c = fusion::internal::PyramidView::footprint_cells(L, i0, i1, j0, j1);
+    const float mn = std::min(std::min(cells[size_t(c[0])], cells[size_t(c[1])]), std::min(cells[size_t(c[2])], cells[size_t(c[3])]));
+    const float mx = std::max(std::max(cells[size_t(c[0])], cells[size_t(c[1])]), std::max(cells[size_t(c[2])], cells[size_t(c[3])]));
+    ASSERT_EQ(mn, view.min(i0, i1, j0, j1)) << i0 << " " << i1 << " " << j0 << " " << j1;
+    ASSERT_EQ(mx, view.max(i0, i1, j0, j1)) << i0 << " " << i1 << " " << j0 << " " << j1;
+  }
+}
+
+}  // namespace
+}  // namespace cellguard
