@@ -3,6 +3,7 @@
 // (geometry every cycle), the reference per-voxel rule and the reference splat.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 
 #include "fusion/internal/depth_pyramid.hpp"
@@ -132,6 +133,37 @@ TEST(FastKernels, FootprintCellsAreTheCellsReduceReads) {
     const float mx = std::max(std::max(cells[size_t(c[0])], cells[size_t(c[1])]), std::max(cells[size_t(c[2])], cells[size_t(c[3])]));
     ASSERT_EQ(mn, view.min(i0, i1, j0, j1)) << i0 << " " << i1 << " " << j0 << " " << j1;
     ASSERT_EQ(mx, view.max(i0, i1, j0, j1)) << i0 << " " << i1 << " " << j0 << " " << j1;
+  }
+}
+
+// build_pyramid_fast gives build_pyramid's bits, for min and max, on odd and tiny sizes,
+// with no-return (0) and +inf cells.
+TEST(FastKernels, PyramidMatchesTheReference) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> val(0.1f, 6.0f);
+  std::uniform_int_distribution<int> kind(0, 9);
+  for (const auto& [w, h] : std::vector<std::pair<int, int>>{{1, 1}, {1, 7}, {7, 1}, {2, 3}, {33, 17}, {176, 144}, {512, 320}}) {
+    WorkcellConfig c = fusion_test::wall_cell(0.1, 1);
+    c.sensors[0].width_px = w;
+    c.sensors[0].height_px = h;
+    const fusion::FusionModel model(c);
+    const fusion::PyramidLayout& L = model.sensor(0).pyramid;
+    std::vector<float> a(size_t(L.cells), -1.0f);
+    for (int64_t i = 0; i < int64_t(w) * h; ++i) {
+      const int k = kind(rng);
+      a[size_t(i)] = k == 0 ? 0.0f : k == 1 ? std::numeric_limits<float>::infinity() : val(rng);
+    }
+    for (int op = 0; op < 2; ++op) {
+      std::vector<float> ref = a, fast = a;
+      if (op == 0) {
+        fusion::internal::build_pyramid(L, ref.data(), [](float x, float y) { return std::min(x, y); });
+        fusion::internal::build_pyramid_fast(L, fast.data(), [](float x, float y) { return std::min(x, y); });
+      } else {
+        fusion::internal::build_pyramid(L, ref.data(), [](float x, float y) { return std::max(x, y); });
+        fusion::internal::build_pyramid_fast(L, fast.data(), [](float x, float y) { return std::max(x, y); });
+      }
+      EXPECT_EQ(ref, fast) << w << " x " << h << " op " << op;
+    }
   }
 }
 

@@ -90,4 +90,38 @@ void build_pyramid(const PyramidLayout& L, float* cells, Op op) {
   }
 }
 
+// The same levels as build_pyramid, with the cells that have both neighbours (all but the
+// last one or two columns and rows) in a loop without branches that the compiler
+// vectorises; the order of the four operands is build_pyramid's, so the bits are the same
+// (test FastKernels.PyramidMatchesTheReference).
+template <class Op>
+void build_pyramid_fast(const PyramidLayout& L, float* cells, Op op) {
+  for (int k = 1; k < L.levels(); ++k) {
+    const float* src = cells + L.offset[size_t(k - 1)];
+    float* dst = cells + L.offset[size_t(k)];
+    const int sw = L.width[size_t(k - 1)], sh = L.height[size_t(k - 1)];
+    const int dw = L.width[size_t(k)], dh = L.height[size_t(k)];
+    const int step = k == 1 ? 1 : 2, reach = k == 1 ? 1 : 2;
+    // Columns i < full have ib = i * step + reach < sw.
+    const int full = std::clamp((sw - reach + step - 1) / step, 0, dw);
+    for (int j = 0; j < dh; ++j) {
+      const int ja = j * step, jb = ja + reach;
+      const float* ra = src + int64_t(ja) * sw;
+      float* out = dst + int64_t(j) * dw;
+      if (jb < sh) {
+        const float* rb = src + int64_t(jb) * sw;
+        if (step == 1) {
+          for (int i = 0; i < full; ++i) out[i] = op(op(op(ra[i], ra[i + 1]), rb[i]), rb[i + 1]);
+        } else {
+          for (int i = 0; i < full; ++i) out[i] = op(op(op(ra[2 * i], ra[2 * i + 2]), rb[2 * i]), rb[2 * i + 2]);
+        }
+        for (int i = full; i < dw; ++i) out[i] = op(ra[i * step], rb[i * step]);
+      } else {
+        for (int i = 0; i < full; ++i) out[i] = op(ra[i * step], ra[i * step + reach]);
+        for (int i = full; i < dw; ++i) out[i] = ra[i * step];
+      }
+    }
+  }
+}
+
 }  // namespace cellguard::fusion::internal

@@ -19,7 +19,7 @@ struct ProjectiveOptions {
   // Classify whole blocks when their footprint decides them (the fast path); false runs
   // the per-voxel rule everywhere (the simple twin the tests compare against).
   bool block_shortcuts = true;
-  // The fast kernels (precomputed views, rows of voxels, deduplicated splat stores);
+  // The fast kernels (static per-sensor view, rows of voxels, branch-free footprint rule);
   // false runs their simple twins, which give the same bits (tests compare them).
   bool fast_kernels = true;
 };

@@ -1,5 +1,6 @@
 // Per-sensor, per-cycle image preparation: the projective integrator's footprint tests
-// and the splatting of hits read only the results written here.
+// and the splatting of hits read only the results written here. The pyramids are built
+// by build_pyramid_fast (same bits as build_pyramid, its twin).
 #include <algorithm>
 #include <limits>
 
@@ -39,13 +40,13 @@ void preprocess(const SensorFusionModel& s, const DepthFrame& frame, SensorBuffe
     valid += ok;
   }
   buf.valid_pixels = valid;
-  build_pyramid(s.pyramid, free0, [](float a, float b) { return std::min(a, b); });
-  build_pyramid(s.pyramid, occ0, [](float a, float b) { return std::max(a, b); });
+  build_pyramid_fast(s.pyramid, free0, [](float a, float b) { return std::min(a, b); });
+  build_pyramid_fast(s.pyramid, occ0, [](float a, float b) { return std::max(a, b); });
   if (!buf.returns_sat.empty()) {
     // The share rule: no-return pixels do not veto (+inf), and exact return counts.
     float* fr = buf.free_limit_returns.data();
     for (int64_t i = 0; i < n; ++i) fr[i] = depth[i] > 0.0f ? free0[i] : std::numeric_limits<float>::infinity();
-    build_pyramid(s.pyramid, fr, [](float a, float b) { return std::min(a, b); });
+    build_pyramid_fast(s.pyramid, fr, [](float a, float b) { return std::min(a, b); });
     const int W = s.width;
     int32_t* sat = buf.returns_sat.data();
     std::fill(sat, sat + (W + 1), 0);

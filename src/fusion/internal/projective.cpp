@@ -17,8 +17,8 @@
 // every block and voxel is static (sensors do not move), so the model holds each block's
 // depth range and pyramid cells and each voxel's "footprint inside the image" bit
 // (ProjectiveView); a mixed block runs its rows of voxels with the projection written
-// over arrays (the compiler vectorises it) and reads the pyramid only for voxels inside
-// the image; the splat skips stores that repeat the previous one.
+// over arrays (the compiler vectorises it), rows wholly outside the image are cleared
+// without projecting, and the footprint rule runs without branches.
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -311,10 +311,9 @@ void integrate_block(const FusionModel& m, const Kernel& k, int sensor, int64_t 
 }
 
 // Marks the voxels along pixel row v's hit bands occupied. Rows of one sensor run in
-// parallel and may store the same value into one voxel: relaxed atomic stores. The fast
-// twin computes the same samples (vectorisable, over arrays) and skips a store that
-// repeats the previous voxel or block of the row.
-template <bool kFast>
+// parallel and may store the same value into one voxel: relaxed atomic stores. (Tried
+// and dropped: samples over arrays of 8 lanes, and skipping stores that repeat the
+// previous voxel; both were slower, the second from unpredictable branches.)
 void splat_row(const FusionModel& m, int sensor, int v, SensorBuffers& buf) {
   const SensorFusionModel& s = m.sensor(sensor);
   const GridGeometry& g = m.grid();
@@ -421,10 +420,7 @@ void integrate_projective(const FusionModel& m, std::span<const int> active, Fus
     for (int64_t t = r.begin(); t != r.end(); ++t) {
       while (t >= row_start[a + 1]) ++a;
       const int sensor = active[a];
-      if (opt.fast_kernels)
-        splat_row<true>(m, sensor, int(t - row_start[a]), buffers.sensors[size_t(sensor)]);
-      else
-        splat_row<false>(m, sensor, int(t - row_start[a]), buffers.sensors[size_t(sensor)]);
+      splat_row(m, sensor, int(t - row_start[a]), buffers.sensors[size_t(sensor)]);
     }
   });
 }
