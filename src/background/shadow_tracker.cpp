@@ -2,7 +2,6 @@
 
 
 #include <cassert>
-#include <cstdlib>
 #include <cmath>
 
 namespace cellguard::background {
@@ -38,7 +37,7 @@ void ShadowTracker::update(const BackgroundModel& model, const BitGrid& occupied
     scratch_a_.copy_from(possible_);
     mark_face_layers(model.access_faces(), scratch_a_);  // anyone may be just outside
     dilate_cube(scratch_a_, last_k_, scratch_b_, possible_);
-    if (!std::getenv("CG_NOOBS")) possible_ |= raw_.observed;
+    possible_ |= raw_.observed;
   }
   possible_.and_not(free);
   possible_.and_not(model.background());  // with the floor's hit band

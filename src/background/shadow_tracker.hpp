@@ -69,9 +69,6 @@ class ShadowTracker {
     initialized_ = true;
   }
   bool initialized() const { return initialized_; }
-  // Narrow P to keep (a sound per-cycle bound, e.g. the grounded-person filter): P_t stays a
-  // superset of every person's voxels when keep is one, so the next update grows from it.
-  void restrict_to(const BitGrid& keep) { possible_ &= keep; }
 
   // One cycle. dt_s: time since the previous update; a non-finite or negative dt resets.
   // Grids share the tracker's geometry; unknown = ¬occupied ∧ ¬free. No allocation.

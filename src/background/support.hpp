@@ -52,7 +52,6 @@ class SupportFilter {
   int body_path_steps() const { return steps_; }
   int last_rounds() const { return last_rounds_; }  // growth rounds the last apply() ran (diagnostics)
 
-  const BitGrid& feet() const { return feet_; }  // possible feet of the last apply()
   int first_foot_layer() const { return first_foot_layer_; }  // 1: the floor's own layer is skipped
   int foot_layers() const { return foot_layers_; }            // one past the last foot layer
   // Reach disc offsets (dx, dy) in voxels; the 2-D footprint map of the last apply().

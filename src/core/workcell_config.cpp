@@ -84,9 +84,6 @@ void read_people(YamlValue v, PeopleConfig& p) {
   if (auto x = m.optional("max_reach_m")) p.max_reach_m = x->positive();
   if (auto x = m.optional("max_body_path_m")) p.max_body_path_m = x->positive();
   if (auto x = m.optional("min_leg_diameter_m")) p.min_leg_diameter_m = x->non_negative();
-  if (auto x = m.optional("min_torso_diameter_m")) p.min_torso_diameter_m = x->non_negative();
-  if (auto x = m.optional("max_torso_reach_m")) p.max_torso_reach_m = x->positive();
-  if (auto x = m.optional("max_torso_height_m")) p.max_torso_height_m = x->positive();
   m.finish();
 }
 

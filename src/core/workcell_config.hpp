@@ -117,15 +117,6 @@ struct PeopleConfig {
   // Every leg or shoe below foot_height_m contains a disc of at least this diameter (an
   // adult's ankle is about 7 cm across, a shoe 9-10 cm). Used when >= sqrt(2) voxels.
   double min_leg_diameter_m = 0.08;
-  // Every torso contains a ball of this diameter (an adult's chest is at least ~0.2 m deep),
-  // and no part of a person is farther than max_torso_reach_m along the body from its
-  // centre (chest to toes or raised fingertips). Unobserved space is possibly a person only
-  // within that reach of a place the ball fits (background/torso.hpp). 0 disables.
-  double min_torso_diameter_m = 0.18;
-  double max_torso_reach_m = 1.5;
-  // People stand on the floor: the torso ball's centre is at most this high (a 2 m tall
-  // person's chest is about 1.45 m up).
-  double max_torso_height_m = 1.6;
 };
 
 struct SafetyConfig {

@@ -1,4 +1,3 @@
-#include <cstdlib>
 #include "runtime/pipeline.hpp"
 
 #include <fmt/format.h>
@@ -87,7 +86,6 @@ SafetyCycle::SafetyCycle(const Pipeline& pipeline, std::optional<background::Bac
       removal_(pipeline.config()),
       shadows_(pipeline.config()),
       support_(pipeline.grid(), pipeline.config().people, pipeline.config().access_faces),
-      torso_(pipeline.grid(), pipeline.config().people, pipeline.config().access_faces),
       foreground_(pipeline.grid()),
       tracker_(pipeline.config().people.track_gate_m),
       checker_(pipeline.config()),
@@ -231,10 +229,8 @@ void SafetyCycle::stage_background(const CycleInput& in, CycleReport& out) {
   shadows_.update(*background_, occupied_, free_, unknown_, removal_mask_, dt_s, foreground_);
   // People stand on the floor: drop unobserved space no grounded person could reach.
   support_.apply(foreground_.all, foreground_.unobserved);  // reads all (before it is rebuilt)
-  if (std::getenv("CG_TORSO")) torso_.apply(foreground_.observed, support_.feet(), foreground_.unobserved);
   foreground_.all.copy_from(foreground_.observed);
   foreground_.all |= foreground_.unobserved;
-  if (std::getenv("CG_FEEDBACK")) shadows_.restrict_to(foreground_.all);
 }
 
 void SafetyCycle::stage_people(const CycleInput& in) {

@@ -15,7 +15,6 @@
 #include "background/foreground.hpp"
 #include "background/shadow_tracker.hpp"
 #include "background/support.hpp"
-#include "background/torso.hpp"
 #include "fusion/fuse.hpp"
 #include "fusion/fused_grid.hpp"
 #include "fusion/fusion_model.hpp"
@@ -119,7 +118,6 @@ class SafetyCycle {
   background::RobotRemovalMask removal_;
   background::ShadowTracker shadows_;
   background::SupportFilter support_;
-  background::TorsoFilter torso_;
   background::Foreground foreground_;
   people::ComponentBuffers component_buffers_;
   std::vector<people::Component> components_;
