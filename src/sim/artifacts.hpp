@@ -10,6 +10,10 @@ struct Artifacts {
   bool motion_blur = true;      // sample the scene across the exposure
   bool ir_dropouts = true;      // range: no return from weak (IR-absorbing) or saturating surfaces
   bool phase_wrap = true;       // range: returns beyond the ambiguity range fold back
+  // range: the driver's confidence filter drops a pixel whose four phase taps disagree (the
+  // scene moved during the exposure: |(C0 + C2, C1 + C3)| > max * |(C0 - C2, C1 - C3)|).
+  bool motion_confidence = true;
+  double motion_confidence_max = 0.3;
   bool interference = false;    // range: stray light of another range camera exposing at the same time
   double interference_gain = 1.0;   // the other camera's illumination power relative to ours
   bool stereo_texture = true;   // stereo: no depth where the local contrast is below min_texture

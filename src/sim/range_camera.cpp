@@ -87,6 +87,11 @@ void RangeCamera::finish_pixel(const Scene& scene, std::span<const StrayLight> s
   const Artifacts& art = artifacts_;
   const double r_amb = sensor_.max_range_m;
   double I = sum.C[0] - sum.C[2], Q = sum.C[1] - sum.C[3];
+  // A static scene gives C0 + C2 = C1 + C3 (here 0: no offset is modelled); taps that saw
+  // different surfaces (motion during the exposure) do not, and a ToF camera's confidence
+  // filter discards such pixels: the long exposure costs valid pixels on moving people.
+  const bool moved = art.motion_confidence &&
+                     std::hypot(sum.C[0] + sum.C[2], sum.C[1] + sum.C[3]) > art.motion_confidence_max * std::hypot(I, Q);
   if (art.interference && sum.any) {
     for (const StrayLight& s : stray) {
       double cos2, d2;
@@ -107,7 +112,7 @@ void RangeCamera::finish_pixel(const Scene& scene, std::span<const StrayLight> s
   double range = phi / kTwoPi * r_amb;
   float depth = 0.0f;
   const bool weak = amplitude < std::max(sensor_.range.min_ir_return, 1e-6);
-  const bool dropped = art.ir_dropouts ? (weak || sum.saturated) : amplitude <= 1e-9;
+  const bool dropped = (art.ir_dropouts ? (weak || sum.saturated) : amplitude <= 1e-9) || moved;
   if (sum.any && !dropped) {
     if (art.noise) range += depth_sigma_m(sensor_, range, std::min(amplitude, 1.0)) * rng.normal();
     const double z = range * double(rays_.centre(px).z());

@@ -39,6 +39,8 @@ void read_artifacts(const YamlValue& v, Artifacts& a) {
   if (auto x = m.optional("mixed_pixels")) a.mixed_pixels = x->boolean();
   if (auto x = m.optional("motion_blur")) a.motion_blur = x->boolean();
   if (auto x = m.optional("ir_dropouts")) a.ir_dropouts = x->boolean();
+  if (auto x = m.optional("motion_confidence")) a.motion_confidence = x->boolean();
+  if (auto x = m.optional("motion_confidence_max")) a.motion_confidence_max = x->positive();
   if (auto x = m.optional("phase_wrap")) a.phase_wrap = x->boolean();
   if (auto x = m.optional("interference")) a.interference = x->boolean();
   if (auto x = m.optional("interference_gain")) a.interference_gain = x->non_negative();

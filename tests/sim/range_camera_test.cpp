@@ -184,6 +184,48 @@ double blur_share(const std::string& sensor, double speed_m_s, double image_scal
   return box_px > 0 ? double(bad) / box_px : 1.0;
 }
 
+// Share of the box's pixels (mid-exposure truth) without a return, for the range camera with
+// blur, mixed pixels and the confidence filter switched as given.
+double missing_share(double speed_m_s, bool confidence) {
+  Artifacts art = no_artifacts();
+  art.motion_blur = art.mixed_pixels = true;
+  art.motion_confidence = confidence;
+  Scenario s = empty_scenario(one_sensor_cell("range_ne", {0, -2.5, 1.0}, {0, 0, 1.0}, 0.5));
+  s.artifacts = art;
+  s.environment.frame = false;
+  SceneObject box = box_object("box", {0.5, 0.5, 0.8}, {0, 0, 0.6}, "cardboard");
+  double t = 0;
+  if (speed_m_s > 0) {
+    box.track = Track{{{-1.5, 0, 0.6}, {1.5, 0, 0.6}}, speed_m_s, 0.0};
+    t = 1.5 / speed_m_s;
+  }
+  s.objects.push_back(box);
+  s.objects.push_back(box_object("wall", {6.0, 0.1, 3.0}, {0, 1.5, 0}, "matte_grey"));
+  Simulator sim(std::move(s));
+  DepthFrame f;
+  FrameTruth truth;
+  sim.render_frame(0, t, 3, f, &truth);
+  int box_px = 0, missing = 0;
+  for (int64_t i = 0; i < f.depth_m.size(); ++i)
+    if (label_kind(truth.label[i]) == LabelKind::static_object && label_object(truth.label[i]) == 0) {
+      ++box_px;
+      missing += f.depth_m[i] == 0.0f;
+    }
+  return box_px > 0 ? double(missing) / box_px : 1.0;
+}
+
+// Paper Fig. 8b: the range camera misses more pixels of fast-moving people (its long exposure
+// blurs them and its confidence filter drops the blurred pixels). A static box loses none to
+// the filter; a moving one loses its leading and trailing edges, more the faster it moves.
+TEST(MotionConfidence, TheRangeCameraDropsPixelsThatMovedDuringTheExposure) {
+  EXPECT_EQ(missing_share(0.0, true), missing_share(0.0, false));
+  const double m1 = missing_share(1.0, true), m3 = missing_share(3.0, true);
+  EXPECT_GT(m1, missing_share(1.0, false));
+  EXPECT_GT(m3, m1);
+  EXPECT_GT(m3, 0.05);
+  RecordProperty("missing_1_3", std::to_string(m1) + " " + std::to_string(m3));
+}
+
 TEST(MotionBlur, GrowsWithSpeedForTheRangeCameraAndStaysSmallForStereo) {
   const double r0 = blur_share("range_ne", 0.0, 0.5);
   const double r1 = blur_share("range_ne", 1.0, 0.5);
