@@ -100,7 +100,10 @@ struct PeopleConfig {
   double max_speed_m_s = 1.6;            // ISO 13855 walking approach speed
   int min_blob_voxels = 10;              // N_p of the paper
   int connectivity = 26;                 // 6, 18 or 26
-  double intrusion_allowance_m = 0.0;    // C term of ISO 13855 (reach through a detection zone)
+  // C term of ISO 13855 (intrusion / reach allowance). Limbs swing faster than the body moves:
+  // the articulated human model running at max_speed_m_s puts a hand or foot up to 0.37 m
+  // beyond max_speed_m_s * Δt (cellguard eval zones, seeds 1-4), so the default covers that.
+  double intrusion_allowance_m = 0.4;
   double measurement_uncertainty_m = 0.05;  // Z_d term of ISO/TS 15066
   double track_gate_m = 0.8;             // max centroid jump for the same track id
   // People stand on the floor (the volume's bottom face): some part of a person is below

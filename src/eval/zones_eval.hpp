@@ -31,6 +31,7 @@ struct ZonesEvalOptions {
   int safety_point_cases = 0; // 0: 100,000 full, 300 quick
   int safety_human_cases = 0; // 0: 2,000 full, 40 quick
   double voxel_size_m = 0.05;
+  double intrusion_allowance_m = -1;  // people.intrusion_allowance_m (C); < 0: the default workcell's
   std::vector<std::string> robots;  // empty: every robot in data/robots
 };
 

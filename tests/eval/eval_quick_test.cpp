@@ -117,7 +117,7 @@ TEST(EvalZones, QuickPropertyRunsHaveNoEscapes) {
   o.robots = {"ur5e", "franka_panda"};
   o.danger_cases = 64;
   o.safety_point_cases = 200;
-  o.safety_human_cases = 10;
+  o.safety_human_cases = 400;
   const ZonesEvalResult r = run_zones_eval(o);
   ASSERT_EQ(r.danger.size(), 2u);
   for (const auto& d : r.danger) {
@@ -128,10 +128,26 @@ TEST(EvalZones, QuickPropertyRunsHaveNoEscapes) {
   EXPECT_EQ(r.safety[0].cases, 200);
   EXPECT_EQ(r.safety[0].escapes, 0);
   EXPECT_GT(r.safety[1].checks, 0);
+  EXPECT_EQ(r.safety[1].escapes, 0) << "the articulated human stays inside its safety zone";
   const auto dir = out_dir("zones");
   write_zones_eval(r, o, dir);
   for (const char* f : {"summary.md", "danger_zone.csv", "safety_zone.csv", "zones.png"})
     EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
+}
+
+// Limbs swing faster than the body moves: without the intrusion allowance C a running
+// human's hand or foot leaves the zone v·Δt around where it was (the test can fail).
+TEST(EvalZones, WithoutTheIntrusionAllowanceTheRunningHumanEscapesItsSafetyZone) {
+  ZonesEvalOptions o;
+  o.quick = true;
+  o.robots = {"ur5e"};
+  o.danger_cases = 1;
+  o.safety_point_cases = 1;
+  o.safety_human_cases = 400;
+  o.intrusion_allowance_m = 0.0;
+  const ZonesEvalResult r = run_zones_eval(o);
+  ASSERT_EQ(r.safety.size(), 2u);
+  EXPECT_GT(r.safety[1].escapes, 0);
 }
 
 }  // namespace

@@ -10,6 +10,14 @@
 namespace cellguard::safety {
 namespace {
 
+// The default workcell without the intrusion allowance C (r = v·Δt + Z_d = 0.69 m): the
+// distances below are laid out for that radius; MapsConfigToIsoTerms checks the default C.
+WorkcellConfig cell_without_allowance() {
+  WorkcellConfig cfg = default_workcell();
+  cfg.people.intrusion_allowance_m = 0.0;
+  return cfg;
+}
+
 using testing::BallRobot;
 using testing::Scene;
 
@@ -32,7 +40,7 @@ void add_person_at(Scene& s, double d_m, bool seen = true) {
 }
 
 TEST(CollisionCheck, StateFollowsDistanceAndRobotSpeed) {
-  const WorkcellConfig cfg = default_workcell();  // 5 cm, r = 0.69 m
+  const WorkcellConfig cfg = cell_without_allowance();  // 5 cm, r = 0.69 m
   const GridGeometry g = cfg.grid();
   const CollisionChecker checker(cfg);
   const double r = checker.safety_radius_m();
@@ -73,7 +81,7 @@ TEST(CollisionCheck, StateFollowsDistanceAndRobotSpeed) {
 }
 
 TEST(CollisionCheck, OnlyTheNearerOfTwoRobotsIsAffected) {
-  const WorkcellConfig cfg = default_workcell();
+  const WorkcellConfig cfg = cell_without_allowance();
   const GridGeometry g = cfg.grid();
   const CollisionChecker checker(cfg);
   BallRobot a, b;
@@ -98,7 +106,7 @@ TEST(CollisionCheck, OnlyTheNearerOfTwoRobotsIsAffected) {
 }
 
 TEST(CollisionCheck, UnobservedAccessibleSpaceNextToRobotHaltsIt) {
-  const WorkcellConfig cfg = default_workcell();
+  const WorkcellConfig cfg = cell_without_allowance();
   const GridGeometry g = cfg.grid();
   const CollisionChecker checker(cfg);
   BallRobot robot;
@@ -117,7 +125,7 @@ TEST(CollisionCheck, UnobservedAccessibleSpaceNextToRobotHaltsIt) {
 }
 
 TEST(CollisionCheck, PersonInsideTheDangerZoneHasZeroSeparation) {
-  const WorkcellConfig cfg = default_workcell();
+  const WorkcellConfig cfg = cell_without_allowance();
   const GridGeometry g = cfg.grid();
   const CollisionChecker checker(cfg);
   BallRobot robot;
@@ -133,7 +141,7 @@ TEST(CollisionCheck, PersonInsideTheDangerZoneHasZeroSeparation) {
 }
 
 TEST(CollisionCheck, NoZonesOrNoPeopleIsClear) {
-  const WorkcellConfig cfg = default_workcell();
+  const WorkcellConfig cfg = cell_without_allowance();
   const GridGeometry g = cfg.grid();
   const CollisionChecker checker(cfg);
   const RobotZones none{};
@@ -204,16 +212,16 @@ TEST(CollisionCheck, AgreesWithMaterialisedZonesOnRandomScenes) {
 }
 
 TEST(ProtectiveSeparation, MapsConfigToIsoTerms) {
-  const WorkcellConfig cfg = default_workcell();
+  const WorkcellConfig cfg = default_workcell();  // C = 0.4 m
   const ProtectiveSeparation s = protective_separation(cfg.timing, cfg.people, {1.0, -1.0, 0.02});
   // T_r = 0.05 + 0.10, T_s = 0.25.
   EXPECT_NEAR(s.S_h_m, 1.6 * 0.40, 1e-12);
   EXPECT_NEAR(s.S_r_m, 1.0 * 0.15, 1e-12);
   EXPECT_NEAR(s.S_s_m, 1.0 * 0.25 / 2, 1e-12);
-  EXPECT_NEAR(s.C_m, 0.0, 1e-12);
+  EXPECT_NEAR(s.C_m, 0.4, 1e-12);
   EXPECT_NEAR(s.Z_d_m, 0.05, 1e-12);
   EXPECT_NEAR(s.Z_r_m, 0.02, 1e-12);
-  EXPECT_NEAR(s.total_m(), 0.64 + 0.15 + 0.125 + 0.05 + 0.02, 1e-12);
+  EXPECT_NEAR(s.total_m(), 0.64 + 0.15 + 0.125 + 0.4 + 0.05 + 0.02, 1e-12);
   EXPECT_NEAR(s.person_part_m(), safety_radius_m(cfg.people, cfg.timing), 1e-12);
   const ProtectiveSeparation given = protective_separation(cfg.timing, cfg.people, {1.0, 0.3, 0.0, 0.2});
   EXPECT_NEAR(given.S_s_m, 0.3, 1e-12);

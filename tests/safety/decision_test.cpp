@@ -192,7 +192,8 @@ TEST(DecisionMaker, RejectsMismatchedCheckCount) {
 
 // End to end on voxels: two robots, one person walking towards the right-hand one.
 TEST(DecisionMaker, TwoRobotsOnePersonOnlyTheNearerHalts) {
-  const WorkcellConfig cfg = default_workcell();
+  WorkcellConfig cfg = default_workcell();
+  cfg.people.intrusion_allowance_m = 0.0;  // the walk below is laid out for r = 0.69 m
   const GridGeometry g = cfg.grid();
   const CollisionChecker checker(cfg);
   testing::BallRobot a, b;

@@ -51,7 +51,7 @@ TEST(ZoneRadius, IsConservativeAtExactMultiples) {
   EXPECT_TRUE(exact.covers(196));
   EXPECT_FALSE(exact.covers(197));
   EXPECT_EQ(exact.reach_vox(), 15);
-  EXPECT_NEAR(safety_radius_m(default_workcell().people, default_workcell().timing), 1.6 * 0.4 + 0.05, 1e-12);
+  EXPECT_NEAR(safety_radius_m(default_workcell().people, default_workcell().timing), 1.6 * 0.4 + 0.4 + 0.05, 1e-12);
 }
 
 TEST(SafetyZone, MaterializeMatchesReference) {
