@@ -38,6 +38,15 @@ void state(const RobotModel& m, std::vector<double>& q, std::vector<double>& qd)
   if (m.urdf_name().rfind("ur", 0) == 0) q = {0.3, -1.2, 1.3, -1.5, -1.57, 0.2};
 }
 
+// 32-bit FNV-1a of the zone's words (exact in a double counter): a changed bit shows.
+uint32_t zone_hash(const BitGrid& g) {
+  uint32_t h = 2166136261u;
+  const int64_t n = int64_t(g.words_per_row()) * g.geometry().ny() * g.geometry().nz();
+  for (int64_t i = 0; i < n; ++i)
+    for (int b = 0; b < 64; b += 8) h = (h ^ uint32_t((g.words()[i] >> b) & 0xffu)) * 16777619u;
+  return h;
+}
+
 void BM_Posing(benchmark::State& st, const std::string& name, double voxel_m) {
   const RobotModel& m = bench_model(name, voxel_m);
   RobotData d(m);
@@ -66,6 +75,7 @@ void BM_DangerZone(benchmark::State& st, const std::string& name, double voxel_m
     benchmark::DoNotOptimize(out.words());
   }
   st.counters["zone_voxels"] = double(out.count());
+  st.counters["zone_hash"] = double(zone_hash(out));
   st.counters["horizon_s"] = timing.danger_horizon_s();
   st.counters["samples"] = double(d.sweep_samples);
   st.counters["boundary_cells"] = double(d.sweep_boundary_cells);
@@ -103,6 +113,7 @@ void BM_WarningZone(benchmark::State& st, const std::string& name, double voxel_
     benchmark::DoNotOptimize(out.words());
   }
   st.counters["zone_voxels"] = double(out.count());
+  st.counters["zone_hash"] = double(zone_hash(out));
 }
 
 // The danger-zone safety property on every robot: CELLGUARD_PROPERTY_CASES cases per

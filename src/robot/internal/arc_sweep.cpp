@@ -8,31 +8,6 @@ SampleMarker::SampleMarker(BitGrid& grid)
     : words_(grid.words()), wpr_(grid.words_per_row()), ny_i_(grid.geometry().ny()),
       nx_(grid.geometry().nx()), ny_(grid.geometry().ny()), nz_(grid.geometry().nz()) {}
 
-ArcFrame arc_frame(const SweepMotion& m, const GridGeometry& g, const Vec3d& p) {
-  const double inv_c = 1.0 / g.voxel_size_m();
-  ArcFrame f;
-  if (m.prismatic) {
-    f.F0 = (p - g.origin_m()) * inv_c;
-    f.E1 = m.u * inv_c;
-    f.E2 = Vec3d::Zero();
-    return f;
-  }
-  // R(phi) (p - a) = h u + cos(phi) w_r + sin(phi) u x w_r, w_r: the part normal to u.
-  const Vec3d w = p - m.a;
-  const double h = w.dot(m.u);
-  const Vec3d wr = w - h * m.u;
-  f.r_m = wr.norm();
-  f.F0 = (m.a + h * m.u - g.origin_m()) * inv_c;
-  f.E1 = wr * inv_c;
-  f.E2 = m.u.cross(wr) * inv_c;
-  return f;
-}
-
-int arc_steps(const SweepMotion& m, const ArcFrame& f, double range) {
-  const double travel = m.prismatic ? range : range * f.r_m;
-  return travel > 0 ? int(std::ceil(travel / m.step_m)) : 0;
-}
-
 void sample_arc(const SweepMotion& m, const ArcFrame& f, double cos_lo, double sin_lo, double cos_step,
                 double sin_step, double lo, double step, int n, SampleMarker& out) {
   const double F0x = f.F0.x(), F0y = f.F0.y(), F0z = f.F0.z();
@@ -50,6 +25,7 @@ void sample_arc(const SweepMotion& m, const ArcFrame& f, double cos_lo, double s
 namespace {
 using v4f = float __attribute__((vector_size(16)));
 using v4i = int __attribute__((vector_size(16)));
+constexpr int kBranchlessLayers = 4;
 }  // namespace
 
 // Calls mark(cos, sin) for the angles lo + i step, i = 0..n, by two interleaved recurrences
@@ -111,22 +87,42 @@ void SampleMarker::mark_rotation_column(const ArcFrame& f, double cos_lo, double
   const int64_t wpr = wpr_, nyi = ny_i_;
   int64_t outside = 0;
   int lx = state_.lo[0], ly = state_.lo[1], hx = state_.hi[0], hy = state_.hi[1];
-  int px = -1, py = -1;
-  auto mark = [&](double c, double s) {
-    // The same single-precision expression as mark_rotation's x and y lanes.
-    const float fx = F0x + float(c) * E1x + float(s) * E2x, fy = F0y + float(c) * E1y + float(s) * E2y;
-    if (!(fx >= 0.f && fy >= 0.f && fx < nx && fy < ny)) {
-      outside += nzs;  // cannot happen: the sweep grid holds the robot's reach (tests check)
-      return;
-    }
-    const int x = int(fx), y = int(fy);
-    if (x == px && y == py) return;
-    px = x, py = y;
-    const uint64_t bit = 1ull << (x & 63);
-    for (int k = 0; k < nzs; ++k) words[(int64_t(y) + nyi * zs[k]) * wpr + (x >> 6)] |= bit;
-    lx = std::min(lx, x), ly = std::min(ly, y), hx = std::max(hx, x), hy = std::max(hy, y);
-  };
-  for_each_rotation(cos_lo, sin_lo, cos_step, sin_step, n, mark);  // the same angles as mark_rotation
+  if (nzs <= kBranchlessLayers) {
+    // Few layers (the common case: 2.6 on average for the Panda): every sample sets its
+    // cell in every layer, without the same-cell test, whose branch mispredicts.
+    std::array<int64_t, kBranchlessLayers> off;
+    for (int k = 0; k < nzs; ++k) off[size_t(k)] = nyi * zs[k] * wpr;
+    auto mark_all = [&](double c, double s) {
+      const float fx = F0x + float(c) * E1x + float(s) * E2x, fy = F0y + float(c) * E1y + float(s) * E2y;
+      if (!(fx >= 0.f && fy >= 0.f && fx < nx && fy < ny)) {
+        outside += nzs;  // cannot happen: the sweep grid holds the robot's reach (tests check)
+        return;
+      }
+      const int x = int(fx), y = int(fy);
+      const uint64_t bit = 1ull << (x & 63);
+      uint64_t* const w = words + int64_t(y) * wpr + (x >> 6);
+      for (int k = 0; k < nzs; ++k) w[off[size_t(k)]] |= bit;
+      lx = std::min(lx, x), ly = std::min(ly, y), hx = std::max(hx, x), hy = std::max(hy, y);
+    };
+    for_each_rotation(cos_lo, sin_lo, cos_step, sin_step, n, mark_all);
+  } else {
+    int px = -1, py = -1;
+    auto mark = [&](double c, double s) {
+      // The same single-precision expression as mark_rotation's x and y lanes.
+      const float fx = F0x + float(c) * E1x + float(s) * E2x, fy = F0y + float(c) * E1y + float(s) * E2y;
+      if (!(fx >= 0.f && fy >= 0.f && fx < nx && fy < ny)) {
+        outside += nzs;  // cannot happen: the sweep grid holds the robot's reach (tests check)
+        return;
+      }
+      const int x = int(fx), y = int(fy);
+      if (x == px && y == py) return;
+      px = x, py = y;
+      const uint64_t bit = 1ull << (x & 63);
+      for (int k = 0; k < nzs; ++k) words[(int64_t(y) + nyi * zs[k]) * wpr + (x >> 6)] |= bit;
+      lx = std::min(lx, x), ly = std::min(ly, y), hx = std::max(hx, x), hy = std::max(hy, y);
+    };
+    for_each_rotation(cos_lo, sin_lo, cos_step, sin_step, n, mark);  // the same angles as mark_rotation
+  }
   state_.samples += int64_t(n + 1) * nzs;
   state_.outside += outside;
   if (hx >= lx) {

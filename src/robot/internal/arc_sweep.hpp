@@ -4,6 +4,7 @@
 // reference twin that the tests compare against.
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 
 #include "core/bit_grid.hpp"
@@ -57,7 +58,8 @@ class SampleMarker {
   void mark_rotation(const ArcFrame& f, double cos_lo, double sin_lo, double cos_step, double sin_step, int n);
   // The same path for the cells (x, y, zs[k]) of one grid column, for an axis exactly along
   // the grid's z (the xy path does not depend on z): the xy cell of each sample is computed
-  // once and, when it differs from the previous sample's, its bit set in every listed layer.
+  // once and, when it differs from the previous sample's, its bit set in every listed layer
+  // (up to 4 layers: set at every sample, without the branchy same-cell test).
   // f: the frame of the column's cell at zs[0]; zs ascending. Sets the same cells as
   // mark_rotation on each cell of the column.
   void mark_rotation_column(const ArcFrame& f, double cos_lo, double sin_lo, double cos_step, double sin_step, int n,
@@ -98,11 +100,33 @@ class SampleMarker {
   State state_;
 };
 
-ArcFrame arc_frame(const SweepMotion& m, const GridGeometry& g, const Vec3d& p_world);
+// The arc frame of world point p (inline: it runs once per input point).
+inline ArcFrame arc_frame(const SweepMotion& m, const GridGeometry& g, const Vec3d& p) {
+  const double inv_c = 1.0 / g.voxel_size_m();
+  ArcFrame f;
+  if (m.prismatic) {
+    f.F0 = (p - g.origin_m()) * inv_c;
+    f.E1 = m.u * inv_c;
+    f.E2 = Vec3d::Zero();
+    return f;
+  }
+  // R(phi) (p - a) = h u + cos(phi) w_r + sin(phi) u x w_r, w_r: the part normal to u.
+  const Vec3d w = p - m.a;
+  const double h = w.dot(m.u);
+  const Vec3d wr = w - h * m.u;
+  f.r_m = wr.norm();
+  f.F0 = (m.a + h * m.u - g.origin_m()) * inv_c;
+  f.E1 = wr * inv_c;
+  f.E2 = m.u.cross(wr) * inv_c;
+  return f;
+}
 
 // Number of equal steps over a range of `range` (rad or m) such that the point moves at
 // most m.step_m between samples: ceil(range * r / step) (prismatic: ceil(range / step)).
-int arc_steps(const SweepMotion& m, const ArcFrame& f, double range);
+inline int arc_steps(const SweepMotion& m, const ArcFrame& f, double range) {
+  const double travel = m.prismatic ? range : range * f.r_m;
+  return travel > 0 ? int(std::ceil(travel / m.step_m)) : 0;
+}
 
 // Samples f at lo + i * (hi - lo) / n, i = 0..n, into `out` (the rotation advances by a
 // recurrence: cos/sin of lo and of the step are passed in). Consecutive samples are at

@@ -188,10 +188,13 @@ void fill_cavities(BitGrid& grid, const Box& b, BitGrid& outside) {
           if (!grid.test(x, y, z)) outside.set(x, y, z);
       }
     }
-  // Alternate forward and backward passes until nothing changes.
+  // Alternate forward and backward passes until nothing changes. A row spread along x
+  // stays closed until it gains a seed (the free mask is fixed), so after the first pass
+  // only rows that gained one are spread again.
+  bool first = true;
   for (bool changed = true; changed;) {
     changed = false;
-    for (int pass = 0; pass < 2; ++pass) {
+    for (int pass = 0; pass < 2; ++pass, first = false) {
       const int dir = pass == 0 ? 1 : -1;
       const int zs = pass == 0 ? b[2] : b[5], ze = pass == 0 ? b[5] + 1 : b[2] - 1;
       const int ys = pass == 0 ? b[1] : b[4], ye = pass == 0 ? b[4] + 1 : b[1] - 1;
@@ -208,7 +211,7 @@ void fill_cavities(BitGrid& grid, const Box& b, BitGrid& outside) {
             if (add) o[i] |= add, row_changed = true;
           }
           // Spread along x (also after seeds from the other direction of the last pass).
-          row_changed |= spread_row(o, f, n);
+          if (first || row_changed) row_changed |= spread_row(o, f, n);
           changed |= row_changed;
         }
     }
