@@ -10,14 +10,6 @@
 namespace cellguard::safety {
 namespace {
 
-// The default workcell without the intrusion allowance C (r = v·Δt + Z_d = 0.69 m): the
-// distances below are laid out for that radius; MapsConfigToIsoTerms checks the default C.
-WorkcellConfig cell_without_allowance() {
-  WorkcellConfig cfg = default_workcell();
-  cfg.people.intrusion_allowance_m = 0.0;
-  return cfg;
-}
-
 using testing::BallRobot;
 using testing::Scene;
 
@@ -40,7 +32,7 @@ void add_person_at(Scene& s, double d_m, bool seen = true) {
 }
 
 TEST(CollisionCheck, StateFollowsDistanceAndRobotSpeed) {
-  const WorkcellConfig cfg = cell_without_allowance();  // 5 cm, r = 0.69 m
+  const WorkcellConfig cfg = testing::default_cell_without_allowance();  // 5 cm, r = 0.69 m
   const GridGeometry g = cfg.grid();
   const CollisionChecker checker(cfg);
   const double r = checker.safety_radius_m();
@@ -81,7 +73,7 @@ TEST(CollisionCheck, StateFollowsDistanceAndRobotSpeed) {
 }
 
 TEST(CollisionCheck, OnlyTheNearerOfTwoRobotsIsAffected) {
-  const WorkcellConfig cfg = cell_without_allowance();
+  const WorkcellConfig cfg = testing::default_cell_without_allowance();
   const GridGeometry g = cfg.grid();
   const CollisionChecker checker(cfg);
   BallRobot a, b;
@@ -106,7 +98,7 @@ TEST(CollisionCheck, OnlyTheNearerOfTwoRobotsIsAffected) {
 }
 
 TEST(CollisionCheck, UnobservedAccessibleSpaceNextToRobotHaltsIt) {
-  const WorkcellConfig cfg = cell_without_allowance();
+  const WorkcellConfig cfg = testing::default_cell_without_allowance();
   const GridGeometry g = cfg.grid();
   const CollisionChecker checker(cfg);
   BallRobot robot;
@@ -125,7 +117,7 @@ TEST(CollisionCheck, UnobservedAccessibleSpaceNextToRobotHaltsIt) {
 }
 
 TEST(CollisionCheck, PersonInsideTheDangerZoneHasZeroSeparation) {
-  const WorkcellConfig cfg = cell_without_allowance();
+  const WorkcellConfig cfg = testing::default_cell_without_allowance();
   const GridGeometry g = cfg.grid();
   const CollisionChecker checker(cfg);
   BallRobot robot;
@@ -141,7 +133,7 @@ TEST(CollisionCheck, PersonInsideTheDangerZoneHasZeroSeparation) {
 }
 
 TEST(CollisionCheck, NoZonesOrNoPeopleIsClear) {
-  const WorkcellConfig cfg = cell_without_allowance();
+  const WorkcellConfig cfg = testing::default_cell_without_allowance();
   const GridGeometry g = cfg.grid();
   const CollisionChecker checker(cfg);
   const RobotZones none{};

@@ -192,8 +192,7 @@ TEST(DecisionMaker, RejectsMismatchedCheckCount) {
 
 // End to end on voxels: two robots, one person walking towards the right-hand one.
 TEST(DecisionMaker, TwoRobotsOnePersonOnlyTheNearerHalts) {
-  WorkcellConfig cfg = default_workcell();
-  cfg.people.intrusion_allowance_m = 0.0;  // the walk below is laid out for r = 0.69 m
+  const WorkcellConfig cfg = testing::default_cell_without_allowance();  // r = 0.69 m
   const GridGeometry g = cfg.grid();
   const CollisionChecker checker(cfg);
   testing::BallRobot a, b;

@@ -14,16 +14,8 @@
 namespace cellguard::safety {
 namespace {
 
-// The default cell without the intrusion allowance C: the distances below are laid out for
-// the radius v·Δt + Z_d = 0.69 m.
-WorkcellConfig ur10e_cell_config() {
-  WorkcellConfig cfg = default_workcell();
-  cfg.people.intrusion_allowance_m = 0.0;
-  return cfg;
-}
-
 struct Ur10eCell {
-  WorkcellConfig cfg = ur10e_cell_config();
+  WorkcellConfig cfg = testing::default_cell_without_allowance();  // r = 0.69 m
   RobotModel model = RobotModel::load(cfg.robots.at(0), cfg.grid());
   RobotData data{model};
   // Upper arm horizontal along +x, forearm folded back up: the arm reaches ~0.6 m along +x.

@@ -154,12 +154,19 @@ TEST(RangeCamera, NoiseFollowsTheSharedNoiseModel) {
   }
 }
 
-// A box crossing the view on a track at speed_m_s; returns the share of the box's pixels
-// whose measured depth is off the mid-exposure truth by more than 10 cm (or missing).
-double blur_share(const std::string& sensor, double speed_m_s, double image_scale) {
-  Artifacts art = no_artifacts();
-  art.motion_blur = true;
-  art.mixed_pixels = sensor.rfind("range", 0) == 0;
+// One frame of `sensor` looking at a box crossing its view on a track at speed_m_s (at
+// rest: 0), in front of a wall, with the given artifacts; the frame is centred on the
+// moment the box passes the middle.
+struct CrossingBoxFrame {
+  DepthFrame frame;
+  FrameTruth truth;
+  bool on_box(int64_t i) const {
+    return label_kind(truth.label[i]) == LabelKind::static_object && label_object(truth.label[i]) == 0;
+  }
+};
+
+CrossingBoxFrame crossing_box_frame(const std::string& sensor, double speed_m_s, const Artifacts& art,
+                                    double image_scale) {
   Scenario s = empty_scenario(one_sensor_cell(sensor, {0, -2.5, 1.0}, {0, 0, 1.0}, image_scale));
   s.artifacts = art;
   s.environment.frame = false;
@@ -172,14 +179,23 @@ double blur_share(const std::string& sensor, double speed_m_s, double image_scal
   s.objects.push_back(box);
   s.objects.push_back(box_object("wall", {6.0, 0.1, 3.0}, {0, 1.5, 0}, "matte_grey"));
   Simulator sim(std::move(s));
-  DepthFrame f;
-  FrameTruth truth;
-  sim.render_frame(0, t, 3, f, &truth);
+  CrossingBoxFrame out;
+  sim.render_frame(0, t, 3, out.frame, &out.truth);
+  return out;
+}
+
+// The pixels whose measured depth is off the mid-exposure truth by more than 10 cm (or
+// missing), anywhere in the image (the box's blurred edges smear onto the wall), per pixel
+// of the box.
+double blur_share(const std::string& sensor, double speed_m_s, double image_scale) {
+  Artifacts art = no_artifacts();
+  art.motion_blur = true;
+  art.mixed_pixels = sensor.rfind("range", 0) == 0;
+  const CrossingBoxFrame c = crossing_box_frame(sensor, speed_m_s, art, image_scale);
   int box_px = 0, bad = 0;
-  for (int64_t i = 0; i < f.depth_m.size(); ++i) {
-    const bool on_box = label_kind(truth.label[i]) == LabelKind::static_object && label_object(truth.label[i]) == 0;
-    box_px += on_box;
-    if (std::abs(f.depth_m[i] - truth.depth_m[i]) > 0.1) ++bad;
+  for (int64_t i = 0; i < c.frame.depth_m.size(); ++i) {
+    box_px += c.on_box(i);
+    if (std::abs(c.frame.depth_m[i] - c.truth.depth_m[i]) > 0.1) ++bad;
   }
   return box_px > 0 ? double(bad) / box_px : 1.0;
 }
@@ -190,26 +206,12 @@ double missing_share(double speed_m_s, bool confidence) {
   Artifacts art = no_artifacts();
   art.motion_blur = art.mixed_pixels = true;
   art.motion_confidence = confidence;
-  Scenario s = empty_scenario(one_sensor_cell("range_ne", {0, -2.5, 1.0}, {0, 0, 1.0}, 0.5));
-  s.artifacts = art;
-  s.environment.frame = false;
-  SceneObject box = box_object("box", {0.5, 0.5, 0.8}, {0, 0, 0.6}, "cardboard");
-  double t = 0;
-  if (speed_m_s > 0) {
-    box.track = Track{{{-1.5, 0, 0.6}, {1.5, 0, 0.6}}, speed_m_s, 0.0};
-    t = 1.5 / speed_m_s;
-  }
-  s.objects.push_back(box);
-  s.objects.push_back(box_object("wall", {6.0, 0.1, 3.0}, {0, 1.5, 0}, "matte_grey"));
-  Simulator sim(std::move(s));
-  DepthFrame f;
-  FrameTruth truth;
-  sim.render_frame(0, t, 3, f, &truth);
+  const CrossingBoxFrame c = crossing_box_frame("range_ne", speed_m_s, art, 0.5);
   int box_px = 0, missing = 0;
-  for (int64_t i = 0; i < f.depth_m.size(); ++i)
-    if (label_kind(truth.label[i]) == LabelKind::static_object && label_object(truth.label[i]) == 0) {
+  for (int64_t i = 0; i < c.frame.depth_m.size(); ++i)
+    if (c.on_box(i)) {
       ++box_px;
-      missing += f.depth_m[i] == 0.0f;
+      missing += c.frame.depth_m[i] == 0.0f;
     }
   return box_px > 0 ? double(missing) / box_px : 1.0;
 }

@@ -87,39 +87,40 @@ void SampleMarker::mark_rotation_column(const ArcFrame& f, double cos_lo, double
   const int64_t wpr = wpr_, nyi = ny_i_;
   int64_t outside = 0;
   int lx = state_.lo[0], ly = state_.lo[1], hx = state_.hi[0], hy = state_.hi[1];
+  // The sample's cell (x, y), with the same single-precision expression as mark_rotation's x
+  // and y lanes; false (counted) outside the sweep grid, which holds the robot's reach, so
+  // that cannot happen (tests check).
+  auto cell = [&](double c, double s, int& x, int& y) {
+    const float fx = F0x + float(c) * E1x + float(s) * E2x, fy = F0y + float(c) * E1y + float(s) * E2y;
+    if (!(fx >= 0.f && fy >= 0.f && fx < nx && fy < ny)) {
+      outside += nzs;
+      return false;
+    }
+    x = int(fx), y = int(fy);
+    lx = std::min(lx, x), ly = std::min(ly, y), hx = std::max(hx, x), hy = std::max(hy, y);
+    return true;
+  };
   if (nzs <= kBranchlessLayers) {
     // Few layers (the common case: 2.6 on average for the Panda): every sample sets its
     // cell in every layer, without the same-cell test, whose branch mispredicts.
     std::array<int64_t, kBranchlessLayers> off;
     for (int k = 0; k < nzs; ++k) off[size_t(k)] = nyi * zs[k] * wpr;
     auto mark_all = [&](double c, double s) {
-      const float fx = F0x + float(c) * E1x + float(s) * E2x, fy = F0y + float(c) * E1y + float(s) * E2y;
-      if (!(fx >= 0.f && fy >= 0.f && fx < nx && fy < ny)) {
-        outside += nzs;  // cannot happen: the sweep grid holds the robot's reach (tests check)
-        return;
-      }
-      const int x = int(fx), y = int(fy);
+      int x, y;
+      if (!cell(c, s, x, y)) return;
       const uint64_t bit = 1ull << (x & 63);
       uint64_t* const w = words + int64_t(y) * wpr + (x >> 6);
       for (int k = 0; k < nzs; ++k) w[off[size_t(k)]] |= bit;
-      lx = std::min(lx, x), ly = std::min(ly, y), hx = std::max(hx, x), hy = std::max(hy, y);
     };
     for_each_rotation(cos_lo, sin_lo, cos_step, sin_step, n, mark_all);
   } else {
     int px = -1, py = -1;
     auto mark = [&](double c, double s) {
-      // The same single-precision expression as mark_rotation's x and y lanes.
-      const float fx = F0x + float(c) * E1x + float(s) * E2x, fy = F0y + float(c) * E1y + float(s) * E2y;
-      if (!(fx >= 0.f && fy >= 0.f && fx < nx && fy < ny)) {
-        outside += nzs;  // cannot happen: the sweep grid holds the robot's reach (tests check)
-        return;
-      }
-      const int x = int(fx), y = int(fy);
-      if (x == px && y == py) return;
+      int x, y;
+      if (!cell(c, s, x, y) || (x == px && y == py)) return;
       px = x, py = y;
       const uint64_t bit = 1ull << (x & 63);
       for (int k = 0; k < nzs; ++k) words[(int64_t(y) + nyi * zs[k]) * wpr + (x >> 6)] |= bit;
-      lx = std::min(lx, x), ly = std::min(ly, y), hx = std::max(hx, x), hy = std::max(hy, y);
     };
     for_each_rotation(cos_lo, sin_lo, cos_step, sin_step, n, mark);  // the same angles as mark_rotation
   }
