@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <map>
+#include <random>
 
 #include "robot/danger_zone.hpp"
 #include "robot/occupancy.hpp"
@@ -115,6 +116,56 @@ void BM_WarningZone(benchmark::State& st, const std::string& name, double voxel_
   st.counters["zone_voxels"] = double(out.count());
   st.counters["zone_hash"] = double(zone_hash(out));
 }
+
+// Bit-identity check over many states: one FNV-1a over the danger and warning zones of
+// 24 random states (random q within the limits, random qd within +-v_max, every third
+// state at +-v_max per joint) per robot and resolution. Compare the counter before and
+// after a kernel change (--benchmark_filter=ZoneHashes --benchmark_format=json).
+void BM_ZoneHashes(benchmark::State& st, const std::string& name, double voxel_m) {
+  const RobotModel& m = bench_model(name, voxel_m);
+  RobotData d(m);
+  BitGrid out(m.fused_grid());
+  const TimingConfig timing;
+  uint32_t h = 0;
+  int64_t voxels = 0;
+  for (auto _ : st) {
+    std::mt19937 rng(7);
+    h = 2166136261u;
+    voxels = 0;
+    for (int s = 0; s < 24; ++s) {
+      std::vector<double> q(size_t(m.dof())), qd(size_t(m.dof()));
+      for (int k = 0; k < m.dof(); ++k) {
+        const Joint& j = m.joints()[size_t(m.dof_joints()[size_t(k)])];
+        const double lo = j.bounded() ? j.lower : -M_PI, hi = j.bounded() ? j.upper : M_PI;
+        q[size_t(k)] = std::uniform_real_distribution<double>(lo, hi)(rng);
+        const double u = std::uniform_real_distribution<double>(-1.0, 1.0)(rng);
+        qd[size_t(k)] = j.max_velocity * (s % 3 == 0 ? (u < 0 ? -1.0 : 1.0) : u);
+      }
+      for (int w = 0; w < 2; ++w) {
+        if (w == 0)
+          danger_zone(m, timing, q, qd, d, out);
+        else
+          warning_zone(m, timing, q, qd, d, out);
+        h = (h ^ zone_hash(out)) * 16777619u;
+        voxels += out.count();
+      }
+    }
+  }
+  st.counters["zone_hash"] = double(h);
+  st.counters["zone_voxels"] = double(voxels);
+}
+BENCHMARK_CAPTURE(BM_ZoneHashes, ur5_5cm, "ur5", 0.05)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ZoneHashes, ur10_5cm, "ur10", 0.05)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ZoneHashes, ur5e_5cm, "ur5e", 0.05)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ZoneHashes, ur10e_5cm, "ur10e", 0.05)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ZoneHashes, panda_5cm, "franka_panda", 0.05)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ZoneHashes, abb_irb2400_5cm, "abb_irb2400", 0.05)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ZoneHashes, ur5_2cm, "ur5", 0.02)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ZoneHashes, ur10_2cm, "ur10", 0.02)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ZoneHashes, ur5e_2cm, "ur5e", 0.02)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ZoneHashes, ur10e_2cm, "ur10e", 0.02)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ZoneHashes, panda_2cm, "franka_panda", 0.02)->Iterations(1)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_ZoneHashes, abb_irb2400_2cm, "abb_irb2400", 0.02)->Iterations(1)->Unit(benchmark::kMillisecond);
 
 // The danger-zone safety property on every robot: CELLGUARD_PROPERTY_CASES cases per
 // robot (default 2,000; the docs record a 100,000-case run). Counters: escapes must be 0.

@@ -244,28 +244,45 @@ void sweep_link(const RobotModel& model, RobotData& d, int link, int dst_slot) {
   SampleMarker mk(d.hits);
   const double cos_d0 = std::cos(m.d0), sin_d0 = std::sin(m.d0);
   const uint64_t stamp = ++d.arc_step_stage;
-  // cos/sin of the step of n equal steps over the range (cached per n).
-  auto step_trig = [&](int n, double& cs, double& ss) {
+  d.arc_angles_used = 0;
+  // cos/sin of the step of n equal steps over the range and the table of the n + 1 angles
+  // (cached per n for the stage; a.c == nullptr: no table, the kernels' recurrence gives
+  // the same angles).
+  auto step_trig = [&](int n, double& cs, double& ss, ArcAngles& a) {
     const double step = n ? m.width / n : 0.0;
     cs = 1.0, ss = 0.0;
-    if (!m.prismatic && n) {
-      if (size_t(n) < d.arc_step.size()) {
-        if (d.arc_step_stamp[size_t(n)] != stamp) {
-          d.arc_step[size_t(n)] = {std::cos(step), std::sin(step)};
-          d.arc_step_stamp[size_t(n)] = stamp;
-        }
-        cs = d.arc_step[size_t(n)][0], ss = d.arc_step[size_t(n)][1];
-      } else {
-        cs = std::cos(step), ss = std::sin(step);
+    a = ArcAngles{};
+    if (m.prismatic) return;
+    if (size_t(n) >= d.arc_step.size()) {
+      cs = std::cos(step), ss = std::sin(step);
+      return;
+    }
+    if (d.arc_step_stamp[size_t(n)] != stamp) {
+      if (n) d.arc_step[size_t(n)] = {std::cos(step), std::sin(step)};
+      else d.arc_step[size_t(n)] = {1.0, 0.0};
+      d.arc_step_stamp[size_t(n)] = stamp;
+      d.arc_angles_offset[size_t(n)] = -1;
+      const size_t need = size_t(arc_angles_size(n));
+      if (d.arc_angles_used + need <= d.arc_angles_c.size()) {
+        const size_t o = d.arc_angles_used;
+        fill_arc_angles(cos_d0, sin_d0, d.arc_step[size_t(n)][0], d.arc_step[size_t(n)][1], n, &d.arc_angles_c[o],
+                        &d.arc_angles_s[o]);
+        d.arc_angles_offset[size_t(n)] = int64_t(o);
+        d.arc_angles_used += need;
       }
     }
+    cs = d.arc_step[size_t(n)][0], ss = d.arc_step[size_t(n)][1];
+    const int64_t o = d.arc_angles_offset[size_t(n)];
+    if (o >= 0) a = ArcAngles{&d.arc_angles_c[size_t(o)], &d.arc_angles_s[size_t(o)], n};
   };
   // A point's whole range in n equal steps.
   auto sweep_full = [&](const ArcFrame& f) {
     const int n = arc_steps(m, f, m.width);
     double cs, ss;
-    step_trig(n, cs, ss);
-    sample_arc(m, f, cos_d0, sin_d0, cs, ss, m.d0, n ? m.width / n : 0.0, n, mk);
+    ArcAngles a;
+    step_trig(n, cs, ss, a);
+    if (a.c) mk.mark_rotation(f, a);
+    else sample_arc(m, f, cos_d0, sin_d0, cs, ss, m.d0, n ? m.width / n : 0.0, n, mk);
   };
   const VoxelModel& vm = model.links()[size_t(link)].voxels;
   for (int i = 0; i < vm.shell_count; ++i) sweep_full(arc_frame(m, g, T * vm.points_m[size_t(i)].cast<double>()));
@@ -305,19 +322,32 @@ void sweep_link(const RobotModel& model, RobotData& d, int link, int dst_slot) {
     // done per column.
     const bool by_column = !m.prismatic && m.u.x() == 0.0 && m.u.y() == 0.0 && g.nz() <= kMaxColumn;
     int64_t boundary = 0, shortcuts = 0, pending = 0;
-    for_each_boundary(acc, box, [&](int x, int y, int z) {
-      ++boundary;
-      const Vec3d p = o + c * Vec3d(double(x), double(y), double(z));
-      const ArcFrame f = arc_frame(m, g, p);
-      // Smallest j with delta_j * r <= step: one step covers the shortcut's sub-range.
-      const double ratio = (m.prismatic ? m.width : m.width * f.r_m) / m.step_m;
-      if (ratio > 1.0) {
-        int e = 0;
-        const double mant = std::frexp(ratio, &e);  // ratio = mant 2^e, mant in [0.5, 1)
-        const int j = std::max(1, mant > 0.5 ? e : e - 1);  // ceil(log2(ratio))
-        if (j < kLadder) {
+    // The boundary cells are handled in chunks: first each cell's frame and shortcut level
+    // (branch-free, so that the square roots and divisions of consecutive cells overlap),
+    // then the classification and the sampling (in the same order as one cell at a time).
+    constexpr int kChunk = 128;
+    std::array<Vec3i, kChunk> cells;
+    std::array<ArcFrame, kChunk> frames;
+    std::array<Vec3d, kChunk> w_cells;
+    std::array<int, kChunk> levels_of;
+    int count = 0;
+    auto flush = [&] {
+      for (int i = 0; i < count; ++i) {
+        const Vec3i& v = cells[size_t(i)];
+        const Vec3d p = o + c * Vec3d(double(v.x()), double(v.y()), double(v.z()));
+        frames[size_t(i)] = arc_frame(m, g, p);
+        w_cells[size_t(i)] = (p - m.a) / c;
+        // Smallest j with delta_j * r <= step: one step covers the shortcut's sub-range.
+        const double ratio = (m.prismatic ? m.width : m.width * frames[size_t(i)].r_m) / m.step_m;
+        levels_of[size_t(i)] = ratio > 1.0 ? shortcut_level(ratio) : 0;
+      }
+      for (int i = 0; i < count; ++i) {
+        const Vec3i& v = cells[size_t(i)];
+        const ArcFrame& f = frames[size_t(i)];
+        const int j = levels_of[size_t(i)];
+        if (j > 0 && j < kLadder) {
           const Level& l = level(j);
-          const Shortcut sc = classify_shortcut(m, l.step, c, (p - m.a) / c, empty_neighbours(acc, x, y, z));
+          const Shortcut sc = classify_shortcut(m, l.step, c, w_cells[size_t(i)], empty_neighbours(acc, v.x(), v.y(), v.z()));
           if (sc != Shortcut::none) {
             ++shortcuts;
             const double delta = l.step.delta;
@@ -325,35 +355,52 @@ void sweep_link(const RobotModel& model, RobotData& d, int link, int dst_slot) {
               sample_arc(m, f, cos_d0, sin_d0, l.cos_delta, l.sin_delta, m.d0, delta, 1, mk);
             else
               sample_arc(m, f, l.cos_back, l.sin_back, l.cos_delta, l.sin_delta, m.d0 + m.width - delta, delta, 1, mk);
-            return;
+            continue;
           }
         }
+        if (by_column) {
+          d.tmp.set(v.x(), v.y(), v.z());
+          ++pending;
+          continue;
+        }
+        sweep_full(f);
       }
-      if (by_column) {
-        d.tmp.set(x, y, z);
-        ++pending;
-        return;
-      }
-      sweep_full(f);
+      count = 0;
+    };
+    for_each_boundary(acc, box, [&](int x, int y, int z) {
+      ++boundary;
+      cells[size_t(count++)] = Vec3i(x, y, z);
+      if (count == kChunk) flush();
     });
+    flush();
     if (pending) {
       std::array<int, kMaxColumn> zs;
       const int w0 = box[0] >> 6, w1 = box[3] >> 6;
+      std::array<int, kMaxColumn> lz;  // layers with a pending cell in word w of row y
+      std::array<uint64_t, kMaxColumn> lw;
       for (int y = box[1]; y <= box[4]; ++y)
         for (int w = w0; w <= w1; ++w) {
           uint64_t any = 0;
-          for (int z = box[2]; z <= box[5]; ++z) any |= d.tmp.row(y, z)[w];
+          int layers = 0;
+          for (int z = box[2]; z <= box[5]; ++z) {
+            const uint64_t bits = d.tmp.row(y, z)[w];
+            any |= bits;
+            lz[size_t(layers)] = z, lw[size_t(layers)] = bits;
+            layers += bits != 0;
+          }
           while (any) {
             const int x = w * 64 + std::countr_zero(any);
             any &= any - 1;
             int k = 0;
-            for (int z = box[2]; z <= box[5]; ++z)
-              if ((d.tmp.row(y, z)[w] >> (x & 63)) & 1u) zs[size_t(k++)] = z;
+            for (int i = 0; i < layers; ++i)
+              if ((lw[size_t(i)] >> (x & 63)) & 1u) zs[size_t(k++)] = lz[size_t(i)];
             const ArcFrame f = arc_frame(m, g, o + c * Vec3d(double(x), double(y), double(zs[0])));
             const int n = arc_steps(m, f, m.width);
             double cs, ss;
-            step_trig(n, cs, ss);
-            mk.mark_rotation_column(f, cos_d0, sin_d0, cs, ss, n, zs.data(), k);
+            ArcAngles a;
+            step_trig(n, cs, ss, a);
+            if (a.c) mk.mark_rotation_column(f, a, zs.data(), k);
+            else mk.mark_rotation_column(f, cos_d0, sin_d0, cs, ss, n, zs.data(), k);
           }
         }
       clear_box(d.tmp, box);

@@ -75,6 +75,15 @@ RobotData::RobotData(const RobotModel& model)
   sample_T.resize(size_t(std::ceil(std::max(turns, travel) / step)) + 8);
   arc_step.resize(sample_T.size());
   arc_step_stamp.assign(sample_T.size(), 0);
+  // Angle tables of one stage: every step count up to the largest fits (a stage uses the
+  // counts of its points' lever arms), capped at 2^20 entries (4 MB per array); a count
+  // without room falls back to the recurrence, which gives the same angles.
+  size_t table = 0;
+  for (size_t n = 0; n < sample_T.size() && table < (size_t(1) << 20); ++n) table += size_t((n + 4) & ~size_t(3));
+  table = std::min(table, size_t(1) << 20);
+  arc_angles_offset.assign(sample_T.size(), -1);
+  arc_angles_c.assign(table, 0.f);
+  arc_angles_s.assign(table, 0.f);
 }
 
 void forward_kinematics(const RobotModel& model, std::span<const double> q, RobotData& data) {

@@ -42,6 +42,9 @@ struct RobotData {
   std::vector<Eigen::Matrix<float, 3, 4>> sample_T;  // reference sweep, per sample: world -> model cells
   std::vector<std::array<double, 2>> arc_step;       // fast sweep, per step count n: cos, sin of width / n
   std::vector<uint64_t> arc_step_stamp;              // the stage that filled arc_step[n]
+  std::vector<int64_t> arc_angles_offset;            // fast sweep, per n: its angle table in arc_angles_*, -1: none
+  std::vector<float> arc_angles_c, arc_angles_s;     // fast sweep: this stage's angle tables (float cos, sin)
+  size_t arc_angles_used = 0;                        // entries of arc_angles_* in use this stage
   uint64_t arc_step_stage = 0;
   int64_t sweep_outside = 0;                  // samples that fell outside the grid (a bug if > 0)
   int64_t sweep_samples = 0;                  // fast sweep, last zone: samples taken (per cell, also in a column)

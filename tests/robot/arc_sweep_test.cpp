@@ -2,6 +2,7 @@
 // must cover: the arc sampler and its step, the interior shortcut, and the whole zone.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "robot/danger_zone.hpp"
@@ -97,6 +98,83 @@ TEST(ArcSweep, ColumnKernelMatchesPerCellKernel) {
     cells += column.count();
   }
   EXPECT_GT(cells, 1000);
+}
+
+// The table kernels (angles precomputed once per step count, four samples per group) set
+// exactly the cells of the recurrence kernels, with the same box and counts; points near
+// the grid's edge take the per-sample path for groups that leave the grid.
+TEST(ArcSweep, AngleTableKernelsMatchRecurrenceKernels) {
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const GridGeometry g = test_geometry();
+  const Vec3d o = g.origin_m() + Vec3d::Constant(0.5 * kCell);
+  int64_t cells = 0, outside = 0;
+  std::vector<float> tc, ts;
+  for (int trial = 0; trial < 400; ++trial) {
+    SweepMotion m = random_motion(rng, false);
+    m.step_m = 0.25 * kCell;
+    const bool column = trial % 2 == 1;
+    if (column) m.u = Vec3d(0.0, 0.0, trial % 4 == 1 ? 1.0 : -1.0);
+    // Every 5th point far out, so that part of its arc leaves the grid.
+    const Vec3d p = (trial % 5 == 0 ? 1.6 : 0.6) * Vec3d(u(rng), u(rng), u(rng));
+    const ArcFrame f = arc_frame(m, g, p);
+    const int n = arc_steps(m, f, m.width);
+    const double step = n ? m.width / n : 0.0;
+    const double cl = std::cos(m.d0), sl = std::sin(m.d0), cs = std::cos(step), ss = std::sin(step);
+    tc.assign(size_t(arc_angles_size(n)), 0.f), ts.assign(tc.size(), 0.f);
+    fill_arc_angles(cl, sl, cs, ss, n, tc.data(), ts.data());
+    const ArcAngles a{tc.data(), ts.data(), n};
+    BitGrid fast(g), rec(g);
+    SampleMarker mf(fast), mr(rec);
+    // Earlier marks in the state, so that the box merge is checked too.
+    mf.mark(40.5, 41.5, 42.5), mr.mark(40.5, 41.5, 42.5);
+    if (column) {
+      std::vector<int> zs;
+      const int layers = 1 + int(rng() % 7);  // both the branch-free (<= 4) and the deduplicating path
+      for (int k = 0; k < layers; ++k) zs.push_back(5 + 9 * k + int(rng() % 8));
+      const Vec3i v = g.voxel_of(p);
+      const ArcFrame fc = arc_frame(m, g, o + kCell * Vec3d(std::clamp(v.x(), 0, g.nx() - 1), std::clamp(v.y(), 0, g.ny() - 1), zs[0]));
+      const int nc = arc_steps(m, fc, m.width);
+      const double stc = nc ? m.width / nc : 0.0;
+      tc.assign(size_t(arc_angles_size(nc)), 0.f), ts.assign(tc.size(), 0.f);
+      fill_arc_angles(cl, sl, std::cos(stc), std::sin(stc), nc, tc.data(), ts.data());
+      mf.mark_rotation_column(fc, ArcAngles{tc.data(), ts.data(), nc}, zs.data(), int(zs.size()));
+      mr.mark_rotation_column(fc, cl, sl, std::cos(stc), std::sin(stc), nc, zs.data(), int(zs.size()));
+    } else {
+      mf.mark_rotation(f, a);
+      mr.mark_rotation(f, cl, sl, cs, ss, n);
+    }
+    EXPECT_TRUE(fast == rec) << trial;
+    EXPECT_EQ(mf.box(), mr.box()) << trial;
+    EXPECT_EQ(mf.samples(), mr.samples()) << trial;
+    EXPECT_EQ(mf.outside(), mr.outside()) << trial;
+    cells += rec.count(), outside += mr.outside();
+  }
+  EXPECT_GT(cells, 10000);
+  EXPECT_GT(outside, 0);  // the edge path ran
+}
+
+// The shortcut level from the double's bits equals the frexp form it replaces.
+TEST(ArcSweep, ShortcutLevelMatchesFrexp) {
+  std::mt19937 rng(29);
+  std::uniform_real_distribution<double> u(0, 40);
+  auto frexp_level = [](double ratio) {
+    int e = 0;
+    const double mant = std::frexp(ratio, &e);
+    return std::max(1, mant > 0.5 ? e : e - 1);
+  };
+  for (int i = 0; i < 100000; ++i) {
+    const double r = 1.0 + std::exp2(u(rng)) * (i % 3 == 0 ? 1.0 : std::uniform_real_distribution<double>(0, 1)(rng));
+    ASSERT_EQ(shortcut_level(r), frexp_level(r)) << r;
+  }
+  for (int k = 0; k < 60; ++k) {  // powers of two and their neighbours
+    const double p = std::ldexp(1.0, k);
+    for (double r : {p, std::nextafter(p, 0.0), std::nextafter(p, 1e300)}) {
+      if (r > 1.0) {
+        ASSERT_EQ(shortcut_level(r), frexp_level(r)) << r;
+      }
+    }
+  }
 }
 
 // The property the quarter-cell step is chosen for: the samples' cells dilated by 26

@@ -133,6 +133,131 @@ void SampleMarker::mark_rotation_column(const ArcFrame& f, double cos_lo, double
   state_.last_word = -1;
 }
 
+void fill_arc_angles(double cos_lo, double sin_lo, double cos_step, double sin_step, int n, float* c, float* s) {
+  int i = 0;
+  for_each_rotation(cos_lo, sin_lo, cos_step, sin_step, n, [&](double cc, double ss) {
+    c[i] = float(cc), s[i] = float(ss);
+    ++i;
+  });
+  for (; i < arc_angles_size(n); ++i) c[i] = c[n], s[i] = s[n];
+}
+
+namespace {
+inline v4f splat(float v) { return v4f{v, v, v, v}; }
+inline v4i splat(int v) { return v4i{v, v, v, v}; }
+inline v4i vmin(v4i a, v4i b) { return a < b ? a : b; }
+inline v4i vmax(v4i a, v4i b) { return a > b ? a : b; }
+inline int hmin(v4i a) { return std::min(std::min(a[0], a[1]), std::min(a[2], a[3])); }
+inline int hmax(v4i a) { return std::max(std::max(a[0], a[1]), std::max(a[2], a[3])); }
+inline v4f load4(const float* p) {
+  v4f v;
+  __builtin_memcpy(&v, p, sizeof v);
+  return v;
+}
+}  // namespace
+
+// Lane k of group i is sample i + k; each coordinate is (F0 + c E1) + s E2 in float, the
+// operations of mark_rotation's lanes, so the positions are bit-identical.
+void SampleMarker::mark_rotation(const ArcFrame& f, const ArcAngles& a) {
+  const v4f F0x = splat(float(f.F0.x())), F0y = splat(float(f.F0.y())), F0z = splat(float(f.F0.z()));
+  const v4f E1x = splat(float(f.E1.x())), E1y = splat(float(f.E1.y())), E1z = splat(float(f.E1.z()));
+  const v4f E2x = splat(float(f.E2.x())), E2y = splat(float(f.E2.y())), E2z = splat(float(f.E2.z()));
+  const v4f nx = splat(float(nx_)), ny = splat(float(ny_)), nz = splat(float(nz_)), zero = splat(0.f);
+  v4i lx = splat(state_.lo[0]), ly = splat(state_.lo[1]), lz = splat(state_.lo[2]);
+  v4i hx = splat(state_.hi[0]), hy = splat(state_.hi[1]), hz = splat(state_.hi[2]);
+  uint64_t* const words = words_;
+  const int64_t wpr = wpr_, nyw = int64_t(ny_i_) * wpr_;
+  int64_t outside = 0;
+  const int n = a.n;
+  for (int i = 0; i <= n; i += 4) {
+    const v4f c = load4(a.c + i), s = load4(a.s + i);
+    const v4f X = (F0x + c * E1x) + s * E2x, Y = (F0y + c * E1y) + s * E2y, Z = (F0z + c * E1z) + s * E2z;
+    const v4i in = (X >= zero) & (X < nx) & (Y >= zero) & (Y < ny) & (Z >= zero) & (Z < nz);
+    const v4i x = __builtin_convertvector(X, v4i), y = __builtin_convertvector(Y, v4i),
+              z = __builtin_convertvector(Z, v4i);  // truncation == floor for p >= 0
+    if (__builtin_expect((in[0] & in[1] & in[2] & in[3]) != 0, 1)) {
+      for (int k = 0; k < 4; ++k) words[int64_t(y[k]) * wpr + int64_t(z[k]) * nyw + (x[k] >> 6)] |= 1ull << (x[k] & 63);
+      lx = vmin(lx, x), ly = vmin(ly, y), lz = vmin(lz, z);
+      hx = vmax(hx, x), hy = vmax(hy, y), hz = vmax(hz, z);
+      continue;
+    }
+    for (int k = 0; k < 4; ++k) {
+      if (!in[k]) {
+        outside += i + k <= n;  // cannot happen: the sweep grid holds the robot's reach (tests check)
+        continue;
+      }
+      words[int64_t(y[k]) * wpr + int64_t(z[k]) * nyw + (x[k] >> 6)] |= 1ull << (x[k] & 63);
+      const v4i xk = splat(x[k]), yk = splat(y[k]), zk = splat(z[k]);
+      lx = vmin(lx, xk), ly = vmin(ly, yk), lz = vmin(lz, zk);
+      hx = vmax(hx, xk), hy = vmax(hy, yk), hz = vmax(hz, zk);
+    }
+  }
+  state_.samples += n + 1;
+  state_.outside += outside;
+  state_.lo = {hmin(lx), hmin(ly), hmin(lz)};
+  state_.hi = {hmax(hx), hmax(hy), hmax(hz)};
+  state_.last_word = -1;
+}
+
+void SampleMarker::mark_rotation_column(const ArcFrame& f, const ArcAngles& a, const int* zs, int nzs) {
+  if (nzs <= 0) return;
+  const v4f F0x = splat(float(f.F0.x())), F0y = splat(float(f.F0.y()));
+  const v4f E1x = splat(float(f.E1.x())), E1y = splat(float(f.E1.y()));
+  const v4f E2x = splat(float(f.E2.x())), E2y = splat(float(f.E2.y()));
+  const v4f nx = splat(float(nx_)), ny = splat(float(ny_)), zero = splat(0.f);
+  v4i lx = splat(state_.lo[0]), ly = splat(state_.lo[1]), hx = splat(state_.hi[0]), hy = splat(state_.hi[1]);
+  uint64_t* const words = words_;
+  const int64_t wpr = wpr_, nyi = ny_i_;
+  int64_t outside = 0;
+  const int n = a.n;
+  std::array<int64_t, kBranchlessLayers> off{};
+  const bool few = nzs <= kBranchlessLayers;
+  if (few)
+    for (int k = 0; k < nzs; ++k) off[size_t(k)] = nyi * zs[k] * wpr;
+  int px = -1, py = -1;
+  // Sets (x, y) in every listed layer: with few layers at every sample (branch-free), else
+  // once per run of samples in the same cell (as the recurrence kernel).
+  auto set = [&](int x, int y) {
+    const uint64_t bit = 1ull << (x & 63);
+    if (few) {
+      uint64_t* const w = words + int64_t(y) * wpr + (x >> 6);
+      for (int k = 0; k < nzs; ++k) w[off[size_t(k)]] |= bit;
+      return;
+    }
+    if (x == px && y == py) return;
+    px = x, py = y;
+    for (int k = 0; k < nzs; ++k) words[(int64_t(y) + nyi * zs[k]) * wpr + (x >> 6)] |= bit;
+  };
+  for (int i = 0; i <= n; i += 4) {
+    const v4f c = load4(a.c + i), s = load4(a.s + i);
+    const v4f X = (F0x + c * E1x) + s * E2x, Y = (F0y + c * E1y) + s * E2y;
+    const v4i in = (X >= zero) & (X < nx) & (Y >= zero) & (Y < ny);
+    const v4i x = __builtin_convertvector(X, v4i), y = __builtin_convertvector(Y, v4i);
+    if (__builtin_expect((in[0] & in[1] & in[2] & in[3]) != 0, 1)) {
+      for (int k = 0; k < 4; ++k) set(x[k], y[k]);
+      lx = vmin(lx, x), ly = vmin(ly, y), hx = vmax(hx, x), hy = vmax(hy, y);
+      continue;
+    }
+    for (int k = 0; k < 4; ++k) {
+      if (!in[k]) {
+        outside += i + k <= n ? nzs : 0;  // cannot happen (tests check)
+        continue;
+      }
+      set(x[k], y[k]);
+      const v4i xk = splat(x[k]), yk = splat(y[k]);
+      lx = vmin(lx, xk), ly = vmin(ly, yk), hx = vmax(hx, xk), hy = vmax(hy, yk);
+    }
+  }
+  state_.samples += int64_t(n + 1) * nzs;
+  state_.outside += outside;
+  const int lxs = hmin(lx), lys = hmin(ly), hxs = hmax(hx), hys = hmax(hy);
+  if (hxs >= lxs) {
+    state_.lo = {lxs, lys, std::min(state_.lo[2], zs[0])};
+    state_.hi = {hxs, hys, std::max(state_.hi[2], zs[nzs - 1])};
+  }
+  state_.last_word = -1;
+}
+
 void reference_sample_arc(const SweepMotion& m, const GridGeometry& g, const Vec3d& p, double lo, double hi, int n,
                           SampleMarker& out) {
   for (int i = 0; i <= n; ++i) {
