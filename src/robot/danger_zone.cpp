@@ -303,6 +303,8 @@ void sweep_link(const RobotModel& model, RobotData& d, int link, int dst_slot) {
     struct Level {
       ShortcutStep step;
       double cos_delta = 1, sin_delta = 0, cos_back = 1, sin_back = 0;
+      // The two samples of each direction as angle tables (revolute).
+      std::array<float, 4> fwd_c, fwd_s, bwd_c, bwd_s;
       bool ready = false;
     };
     std::array<Level, kLadder> levels;
@@ -313,6 +315,8 @@ void sweep_link(const RobotModel& model, RobotData& d, int link, int dst_slot) {
         l.step = make_shortcut_step(m, delta);
         l.cos_delta = std::cos(delta), l.sin_delta = std::sin(delta);
         l.cos_back = std::cos(m.d0 + m.width - delta), l.sin_back = std::sin(m.d0 + m.width - delta);
+        fill_arc_angles(cos_d0, sin_d0, l.cos_delta, l.sin_delta, 1, l.fwd_c.data(), l.fwd_s.data());
+        fill_arc_angles(l.cos_back, l.sin_back, l.cos_delta, l.sin_delta, 1, l.bwd_c.data(), l.bwd_s.data());
         l.ready = true;
       }
       return l;
@@ -330,6 +334,7 @@ void sweep_link(const RobotModel& model, RobotData& d, int link, int dst_slot) {
     std::array<ArcFrame, kChunk> frames;
     std::array<Vec3d, kChunk> w_cells;
     std::array<int, kChunk> levels_of;
+    std::array<ShortcutMasks, kChunk> masks;
     int count = 0;
     auto flush = [&] {
       for (int i = 0; i < count; ++i) {
@@ -342,19 +347,29 @@ void sweep_link(const RobotModel& model, RobotData& d, int link, int dst_slot) {
         levels_of[size_t(i)] = ratio > 1.0 ? shortcut_level(ratio) : 0;
       }
       for (int i = 0; i < count; ++i) {
+        const int j = levels_of[size_t(i)];
+        masks[size_t(i)] = j > 0 && j < kLadder ? shortcut_masks(m, level(j).step, c, w_cells[size_t(i)]) : ShortcutMasks{};
+      }
+      for (int i = 0; i < count; ++i) {
         const Vec3i& v = cells[size_t(i)];
         const ArcFrame& f = frames[size_t(i)];
-        const int j = levels_of[size_t(i)];
-        if (j > 0 && j < kLadder) {
-          const Level& l = level(j);
-          const Shortcut sc = classify_shortcut(m, l.step, c, w_cells[size_t(i)], empty_neighbours(acc, v.x(), v.y(), v.z()));
+        const ShortcutMasks& k = masks[size_t(i)];
+        if (k.forward >= 0 || k.backward >= 0) {
+          const Shortcut sc = shortcut_of(k, empty_neighbours(acc, v.x(), v.y(), v.z()));
           if (sc != Shortcut::none) {
             ++shortcuts;
+            const Level& l = level(levels_of[size_t(i)]);
             const double delta = l.step.delta;
-            if (sc == Shortcut::forward)
-              sample_arc(m, f, cos_d0, sin_d0, l.cos_delta, l.sin_delta, m.d0, delta, 1, mk);
-            else
-              sample_arc(m, f, l.cos_back, l.sin_back, l.cos_delta, l.sin_delta, m.d0 + m.width - delta, delta, 1, mk);
+            if (m.prismatic) {
+              if (sc == Shortcut::forward)
+                sample_arc(m, f, cos_d0, sin_d0, l.cos_delta, l.sin_delta, m.d0, delta, 1, mk);
+              else
+                sample_arc(m, f, l.cos_back, l.sin_back, l.cos_delta, l.sin_delta, m.d0 + m.width - delta, delta, 1, mk);
+            } else if (sc == Shortcut::forward) {
+              mk.mark_rotation(f, ArcAngles{l.fwd_c.data(), l.fwd_s.data(), 1});
+            } else {
+              mk.mark_rotation(f, ArcAngles{l.bwd_c.data(), l.bwd_s.data(), 1});
+            }
             continue;
           }
         }

@@ -281,7 +281,7 @@ ShortcutStep make_shortcut_step(const SweepMotion& m, double delta) {
   return s;
 }
 
-uint32_t empty_neighbours(const BitGrid& grid, int x, int y, int z) {
+uint32_t empty_neighbours_slow(const BitGrid& grid, int x, int y, int z) {
   const GridGeometry& g = grid.geometry();
   uint32_t set = 0;
   for (int dz = -1; dz <= 1; ++dz)
@@ -321,32 +321,47 @@ struct BlockedTable {
   }
 };
 
-bool moved_cube_inside(const Vec3d& disp, const Vec3d& half, uint32_t empty27) {
+const BlockedTable& blocked_table() {
   static const BlockedTable table;
+  return table;
+}
+
+// The separation mask of the moved cube (box of half-extent `half` around the cell centre
+// moved by disp), or -1 when it leaves the open 3x3x3 block.
+inline int moved_cube_mask(const Vec3d& disp, const Vec3d& half) {
   constexpr double kMargin = 1e-6;  // cells
   int mask = 0;
+  bool inside = true;
   for (int a = 0; a < 3; ++a) {
     const double lo = 0.5 + disp[a] - half[a], hi = 0.5 + disp[a] + half[a];
-    if (!(lo > -1.0 + kMargin && hi < 2.0 - kMargin)) return false;  // leaves the block
-    if (lo > kMargin) mask |= 1 << (2 * a);
-    if (hi < 1.0 - kMargin) mask |= 1 << (2 * a + 1);
+    inside &= lo > -1.0 + kMargin && hi < 2.0 - kMargin;
+    mask |= int(lo > kMargin) << (2 * a);
+    mask |= int(hi < 1.0 - kMargin) << (2 * a + 1);
   }
-  return (empty27 & table.blocked[size_t(mask)]) == 0;
+  return inside ? mask : -1;
 }
 
 }  // namespace
 
-Shortcut classify_shortcut(const SweepMotion& m, const ShortcutStep& s, double cell_m, const Vec3d& w_cells,
-                           uint32_t empty27) {
+ShortcutMasks shortcut_masks(const SweepMotion& m, const ShortcutStep& s, double cell_m, const Vec3d& w_cells) {
   if (m.prismatic) {
     const Vec3d d = m.u * (s.delta / cell_m);
-    if (moved_cube_inside(d, s.half_fwd, empty27)) return Shortcut::forward;
-    if (moved_cube_inside(-d, s.half_bwd, empty27)) return Shortcut::backward;
-    return Shortcut::none;
+    return {moved_cube_mask(d, s.half_fwd), moved_cube_mask(-d, s.half_bwd)};
   }
-  if (moved_cube_inside(s.R * w_cells - w_cells, s.half_fwd, empty27)) return Shortcut::forward;
-  if (moved_cube_inside(s.R.transpose() * w_cells - w_cells, s.half_bwd, empty27)) return Shortcut::backward;
+  return {moved_cube_mask(s.R * w_cells - w_cells, s.half_fwd),
+          moved_cube_mask(s.R.transpose() * w_cells - w_cells, s.half_bwd)};
+}
+
+Shortcut shortcut_of(const ShortcutMasks& k, uint32_t empty27) {
+  const auto& blocked = blocked_table().blocked;
+  if (k.forward >= 0 && (empty27 & blocked[size_t(k.forward)]) == 0) return Shortcut::forward;
+  if (k.backward >= 0 && (empty27 & blocked[size_t(k.backward)]) == 0) return Shortcut::backward;
   return Shortcut::none;
+}
+
+Shortcut classify_shortcut(const SweepMotion& m, const ShortcutStep& s, double cell_m, const Vec3d& w_cells,
+                           uint32_t empty27) {
+  return shortcut_of(shortcut_masks(m, s, cell_m, w_cells), empty27);
 }
 
 bool reference_shortcut_holds(const SweepMotion& m, double delta, const GridGeometry& g, const BitGrid& grid, int x,

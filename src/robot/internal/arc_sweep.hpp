@@ -175,7 +175,21 @@ ShortcutStep make_shortcut_step(const SweepMotion& m, double delta);
 
 // Bit (ox+1) + 3 (oy+1) + 9 (oz+1) set for each empty cell of the 3x3x3 block around
 // (x, y, z) (cells outside the grid count as empty).
-uint32_t empty_neighbours(const BitGrid& grid, int x, int y, int z);
+uint32_t empty_neighbours_slow(const BitGrid& grid, int x, int y, int z);
+inline uint32_t empty_neighbours(const BitGrid& grid, int x, int y, int z) {
+  const GridGeometry& g = grid.geometry();
+  // Inside the grid with the three bits of each row in one word: nine loads.
+  if (!(x >= 1 && x + 1 < g.nx() && ((x - 1) & 63) <= 61 && y >= 1 && y + 1 < g.ny() && z >= 1 && z + 1 < g.nz()))
+    return empty_neighbours_slow(grid, x, y, z);
+  const int64_t wpr = grid.words_per_row(), ys = wpr, zs = wpr * g.ny();
+  const uint64_t* r = grid.row(y, z) + ((x - 1) >> 6);
+  const int sh = (x - 1) & 63;
+  uint32_t set = 0;
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      set |= uint32_t((r[dz * zs + dy * ys] >> sh) & 7u) << (3 * ((dy + 1) + 3 * (dz + 1)));
+  return ~set & ((1u << 27) - 1);
+}
 
 // The shortcut level j = max(1, ceil(log2(ratio))) for ratio > 1 (finite), from the bits
 // of the double, as frexp gives it (reference twin in the tests) (ratio = 1.f 2^(E - 1023): a power of two when f = 0).
@@ -187,6 +201,15 @@ inline int shortcut_level(double ratio) {
 }
 
 enum class Shortcut { none, forward, backward };
+// The classification in two parts: the moved cube's separation masks for both directions
+// (arithmetic only: bit 2a: the moved cube lies above the cell's lower face on axis a, bit
+// 2a+1: below its upper face; -1: it leaves the 3x3x3 block), then the test against the
+// empty neighbours. classify_shortcut = shortcut_of(shortcut_masks(...), empty27).
+struct ShortcutMasks {
+  int forward = -1, backward = -1;
+};
+ShortcutMasks shortcut_masks(const SweepMotion& m, const ShortcutStep& s, double cell_m, const Vec3d& w_cells);
+Shortcut shortcut_of(const ShortcutMasks& k, uint32_t empty27);
 // w_cells: the cell centre minus the axis point, in cells.
 Shortcut classify_shortcut(const SweepMotion& m, const ShortcutStep& s, double cell_m, const Vec3d& w_cells,
                            uint32_t empty27);

@@ -21,8 +21,16 @@ Box expand(const Box& b, int n, const GridGeometry& g) {
 void clear_box(BitGrid& grid, const Box& b) {
   if (is_empty(b)) return;
   const int w0 = b[0] >> 6, w1 = b[3] >> 6;
+  // Rows of the sweep grids are a few words: plain stores (a memset call per row costs more).
   for (int z = b[2]; z <= b[5]; ++z)
-    for (int y = b[1]; y <= b[4]; ++y) std::fill(grid.row(y, z) + w0, grid.row(y, z) + w1 + 1, 0ull);
+    for (int y = b[1]; y <= b[4]; ++y) {
+      uint64_t* r = grid.row(y, z);
+      if (w1 - w0 < 4) {
+        for (int w = w0; w <= w1; ++w) r[w] = 0;
+      } else {
+        std::fill(r + w0, r + w1 + 1, 0ull);
+      }
+    }
 }
 
 Box dilate26_or(const BitGrid& src, const Box& sb, BitGrid& tmp, BitGrid& dst) {
