@@ -366,9 +366,9 @@ void sweep_link(const RobotModel& model, RobotData& d, int link, int dst_slot) {
               else
                 sample_arc(m, f, l.cos_back, l.sin_back, l.cos_delta, l.sin_delta, m.d0 + m.width - delta, delta, 1, mk);
             } else if (sc == Shortcut::forward) {
-              mk.mark_rotation(f, ArcAngles{l.fwd_c.data(), l.fwd_s.data(), 1});
+              mk.mark_two(f, l.fwd_c.data(), l.fwd_s.data());
             } else {
-              mk.mark_rotation(f, ArcAngles{l.bwd_c.data(), l.bwd_s.data(), 1});
+              mk.mark_two(f, l.bwd_c.data(), l.bwd_s.data());
             }
             continue;
           }

@@ -140,6 +140,12 @@ TEST(ArcSweep, AngleTableKernelsMatchRecurrenceKernels) {
       fill_arc_angles(cl, sl, std::cos(stc), std::sin(stc), nc, tc.data(), ts.data());
       mf.mark_rotation_column(fc, ArcAngles{tc.data(), ts.data(), nc}, zs.data(), int(zs.size()));
       mr.mark_rotation_column(fc, cl, sl, std::cos(stc), std::sin(stc), nc, zs.data(), int(zs.size()));
+    } else if (trial % 4 == 2) {
+      // Two samples (a shortcut cell): mark_two on the table's first two angles.
+      tc.assign(4, 0.f), ts.assign(4, 0.f);
+      fill_arc_angles(cl, sl, cs, ss, 1, tc.data(), ts.data());
+      mf.mark_two(f, tc.data(), ts.data());
+      mr.mark_rotation(f, cl, sl, cs, ss, 1);
     } else {
       mf.mark_rotation(f, a);
       mr.mark_rotation(f, cl, sl, cs, ss, n);

@@ -83,6 +83,33 @@ class SampleMarker {
   // the recurrence's loop-carried latency about 1.7x faster per sample.
   void mark_rotation(const ArcFrame& f, const ArcAngles& a);
   void mark_rotation_column(const ArcFrame& f, const ArcAngles& a, const int* zs, int nzs);
+  // Two samples (c[k], s[k]), k = 0, 1, of the revolute path: a shortcut cell's whole
+  // sampling (inline: it runs once per such cell). The same lane operations and state
+  // updates as mark_rotation with n = 1 on the same angles.
+  void mark_two(const ArcFrame& f, const float* c, const float* s) {
+    using v4f = float __attribute__((vector_size(16)));
+    using v4i = int __attribute__((vector_size(16)));
+    const v4f F0 = {float(f.F0.x()), float(f.F0.y()), float(f.F0.z()), 0.f};
+    const v4f E1 = {float(f.E1.x()), float(f.E1.y()), float(f.E1.z()), 0.f};
+    const v4f E2 = {float(f.E2.x()), float(f.E2.y()), float(f.E2.z()), 0.f};
+    const v4f dims = {float(nx_), float(ny_), float(nz_), 1.f};
+    const v4f zero = {0.f, 0.f, 0.f, 0.f};
+    State& st = state_;
+    for (int k = 0; k < 2; ++k) {
+      const v4f p = F0 + c[k] * E1 + s[k] * E2;
+      const v4i in = (p >= zero) & (p < dims);
+      if (!(in[0] & in[1] & in[2])) {
+        ++st.outside;  // cannot happen: the sweep grid holds the robot's reach (tests check)
+        continue;
+      }
+      const v4i v = __builtin_convertvector(p, v4i);  // truncation == floor for p >= 0
+      words_[(int64_t(v[1]) + int64_t(ny_i_) * v[2]) * wpr_ + (v[0] >> 6)] |= 1ull << (v[0] & 63);
+      st.lo[0] = std::min(st.lo[0], v[0]), st.lo[1] = std::min(st.lo[1], v[1]), st.lo[2] = std::min(st.lo[2], v[2]);
+      st.hi[0] = std::max(st.hi[0], v[0]), st.hi[1] = std::max(st.hi[1], v[1]), st.hi[2] = std::max(st.hi[2], v[2]);
+    }
+    st.samples += 2;
+    st.last_word = -1;
+  }
   Box box() const {
     if (state_.hi[0] < state_.lo[0]) return empty_box();
     return {state_.lo[0], state_.lo[1], state_.lo[2], state_.hi[0], state_.hi[1], state_.hi[2]};

@@ -196,13 +196,17 @@ void fill_cavities(BitGrid& grid, const Box& b, BitGrid& outside) {
           if (!grid.test(x, y, z)) outside.set(x, y, z);
       }
     }
-  // Alternate forward and backward passes until nothing changes. A row spread along x
-  // stays closed until it gains a seed (the free mask is fixed), so after the first pass
-  // only rows that gained one are spread again.
-  bool first = true;
-  for (bool changed = true; changed;) {
-    changed = false;
-    for (int pass = 0; pass < 2; ++pass, first = false) {
+  // Alternate forward and backward passes until one changes nothing. A row spread along
+  // x stays closed until it gains a seed (the free mask is fixed), so after the first pass
+  // only rows that gained one are spread again. After a pass every row holds what its
+  // predecessors in that pass's direction give it (they do not change later in the pass),
+  // so when the next pass changes nothing the set is closed in all six directions: the
+  // least fixed point above the seeds, the same as a pass more would give.
+  for (int pass_no = 0;; ++pass_no) {
+    const bool first = pass_no == 0;
+    bool changed = false;
+    {
+      const int pass = pass_no & 1;
       const int dir = pass == 0 ? 1 : -1;
       const int zs = pass == 0 ? b[2] : b[5], ze = pass == 0 ? b[5] + 1 : b[2] - 1;
       const int ys = pass == 0 ? b[1] : b[4], ye = pass == 0 ? b[4] + 1 : b[1] - 1;
@@ -223,6 +227,7 @@ void fill_cavities(BitGrid& grid, const Box& b, BitGrid& outside) {
           changed |= row_changed;
         }
     }
+    if (pass_no > 0 && !changed) break;
   }
   // What is free but not outside is enclosed.
   for (int z = b[2]; z <= b[5]; ++z)
