@@ -72,6 +72,18 @@ struct CoverageStats {
   int halt_sample = -1;            // the sample of halt_separation_m
   Vec3d halt_person_m = Vec3d::Zero();
   Vec3d halt_danger_m = Vec3d::Zero();
+  // The same check from an empty start, which is how the runtime starts after learning the
+  // background (background::ShadowTracker::assume_empty_cell): possibly-a-person space
+  // enters only through the access faces and spreads only through unobserved space, so
+  // unobserved pockets that no unobserved path joins to an access face hold nobody. The
+  // steady state over the program cycle (the samples repeated until nothing changes, as if
+  // people moved infinitely fast), then the support filter. -1: not computed.
+  int empty_start_halt_samples = -1;
+  double empty_start_person_m3 = -1.0;      // union over samples
+  double empty_start_separation_m = -1.0;
+  int empty_start_sample = -1;
+  Vec3d empty_start_person_point_m = Vec3d::Zero();
+  Vec3d empty_start_danger_point_m = Vec3d::Zero();
   int64_t warning_ge2_voxels = 0;  // the --suggest objective: sum over samples
   int64_t warning_voxels = 0;
 };

@@ -64,6 +64,21 @@ std::string summary_markdown(const PlacementReport& r) {
                          s.halt_danger_m.x(), s.halt_danger_m.y(), s.halt_danger_m.z(), t);
     }
   }
+  if (s.empty_start_halt_samples >= 0) {
+    out += fmt::format("| from an empty start (the runtime after learning: possibly-a-person space enters through the "
+                       "access faces, through unobserved space only): possibly a person | {:.3f} m³ |\n",
+                       s.empty_start_person_m3);
+    out += fmt::format("| from an empty start: samples at which the robot halts in the empty cell | {} of {} |\n",
+                       s.empty_start_halt_samples, r.observations.poses.size());
+    if (s.empty_start_sample >= 0) {
+      const Vec3d &a = s.empty_start_person_point_m, &b = s.empty_start_danger_point_m;
+      const size_t k = size_t(s.empty_start_sample);
+      out += fmt::format("| from an empty start: closest possibly-a-person voxel to a danger zone | {:.2f} m: ({:.2f}, "
+                         "{:.2f}, {:.2f}) to ({:.2f}, {:.2f}, {:.2f}) at t = {:.2f} s |\n",
+                         s.empty_start_separation_m, a.x(), a.y(), a.z(), b.x(), b.y(), b.z(),
+                         k < r.sample_times_s.size() ? r.sample_times_s[k] : 0.0);
+    }
+  }
   out += fmt::format("| worst height (most unobserved accessible volume) | {:.3f} m |\n\n", worst_height_m(r));
   out += "Single-fault view (the layout with one sensor failed):\n\n";
   out += "| failed sensor | seen by ≥ 1 | ≥ 2 | unobserved accessible | warning ≥ 1 | warning ≥ 2 | seen only by it |\n";

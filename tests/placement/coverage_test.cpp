@@ -228,6 +228,53 @@ TEST(Coverage, HaltCheckIsTheSafetyRadiusBetweenPossiblyAPersonAndTheDangerZone)
   }
 }
 
+// An unobserved pocket at x < 0.3 m next to a danger zone 0.2 m away; the rest of the cell is
+// seen, apart from (at the samples in `corridor_open`) a corridor of unobserved voxels from the
+// pocket to the x_max access face.
+LayoutObservations pocket_cell(const std::vector<bool>& corridor_open) {
+  const GridGeometry g(Vec3d::Zero(), Vec3d(2.0, 1.0, 1.0), 0.1);
+  LayoutObservations obs;
+  obs.static_occupied = BitGrid(g);
+  obs.accessible = BitGrid(g);
+  obs.accessible.fill_all();
+  obs.people = PeopleConfig{};
+  obs.access_faces = {AccessFace::x_max};
+  obs.safety_radius_m = 0.35;
+  for (bool open : corridor_open) {
+    PoseSample p{{}, BitGrid(g), BitGrid(g), BitGrid(g)};
+    BitGrid seen(g);
+    for (int z = 0; z < 10; ++z)
+      for (int y = 0; y < 10; ++y)
+        for (int x = 0; x < 20; ++x) {
+          const bool corridor = open && y == 8 && z >= 1 && z <= 2 && x >= 3;
+          if (x >= 3 && !corridor) seen.set(x, y, z);
+          if (x >= 5 && x < 7 && y >= 4 && y < 6 && z >= 4 && z < 6) p.danger.set(x, y, z);
+        }
+    p.observed = {seen};
+    obs.poses.push_back(p);
+  }
+  return obs;
+}
+
+TEST(Coverage, FromAnEmptyStartAPocketNoUnobservedPathJoinsToAnAccessFaceHoldsNobody) {
+  // The static check counts the pocket (a person could stand there); from an empty start
+  // nobody can get into it without being seen, so the robot runs.
+  const CoverageStats closed = coverage_stats(pocket_cell({false}));
+  EXPECT_EQ(closed.halt_samples, 1);
+  EXPECT_EQ(closed.empty_start_halt_samples, 0);
+  EXPECT_NEAR(closed.empty_start_person_m3, 0.0, 1e-12);
+  // An unobserved corridor to the access face lets someone in: the pocket halts the robot.
+  const CoverageStats open = coverage_stats(pocket_cell({true}));
+  EXPECT_EQ(open.empty_start_halt_samples, 1);
+  EXPECT_NEAR(open.empty_start_separation_m, 0.2, 1e-9);
+  EXPECT_LT(open.empty_start_person_point_m.x(), 0.3);
+  // Someone who got in while the corridor was open is still in the pocket once it closes
+  // (the pocket is never seen): both samples halt, whichever comes first in the cycle.
+  EXPECT_EQ(coverage_stats(pocket_cell({true, false})).empty_start_halt_samples, 2);
+  EXPECT_EQ(coverage_stats(pocket_cell({false, true})).empty_start_halt_samples, 2);
+  EXPECT_EQ(coverage_stats(pocket_cell({false, false})).empty_start_halt_samples, 0);
+}
+
 TEST(Coverage, HaltCheckIsOffWithoutASafetyRadius) {
   LayoutObservations obs;
   const GridGeometry g(Vec3d::Zero(), Vec3d(1.0, 1.0, 1.0), 0.1);
@@ -237,6 +284,7 @@ TEST(Coverage, HaltCheckIsOffWithoutASafetyRadius) {
   PoseSample p{{BitGrid(g)}, BitGrid(g), BitGrid(g), BitGrid(g)};
   obs.poses.push_back(p);
   EXPECT_EQ(coverage_stats(obs).halt_samples, -1);
+  EXPECT_EQ(coverage_stats(obs).empty_start_halt_samples, -1);
 }
 
 }  // namespace
