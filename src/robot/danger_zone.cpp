@@ -335,6 +335,7 @@ void sweep_link(const RobotModel& model, RobotData& d, int link, int dst_slot) {
     std::array<Vec3d, kChunk> w_cells;
     std::array<int, kChunk> levels_of;
     std::array<ShortcutMasks, kChunk> masks;
+    std::array<int, kChunk> short_list, full_list;
     int count = 0;
     auto flush = [&] {
       for (int i = 0; i < count; ++i) {
@@ -350,35 +351,44 @@ void sweep_link(const RobotModel& model, RobotData& d, int link, int dst_slot) {
         const int j = levels_of[size_t(i)];
         masks[size_t(i)] = j > 0 && j < kLadder ? shortcut_masks(m, level(j).step, c, w_cells[size_t(i)]) : ShortcutMasks{};
       }
+      // Classify without branching on the outcome (it is close to a coin flip): shortcut
+      // cells (with their direction) and full cells go to two lists.
+      int n_short = 0, n_full = 0;
       for (int i = 0; i < count; ++i) {
         const Vec3i& v = cells[size_t(i)];
-        const ArcFrame& f = frames[size_t(i)];
         const ShortcutMasks& k = masks[size_t(i)];
-        if (k.forward >= 0 || k.backward >= 0) {
-          const Shortcut sc = shortcut_of(k, empty_neighbours(acc, v.x(), v.y(), v.z()));
-          if (sc != Shortcut::none) {
-            ++shortcuts;
-            const Level& l = level(levels_of[size_t(i)]);
-            const double delta = l.step.delta;
-            if (m.prismatic) {
-              if (sc == Shortcut::forward)
-                sample_arc(m, f, cos_d0, sin_d0, l.cos_delta, l.sin_delta, m.d0, delta, 1, mk);
-              else
-                sample_arc(m, f, l.cos_back, l.sin_back, l.cos_delta, l.sin_delta, m.d0 + m.width - delta, delta, 1, mk);
-            } else if (sc == Shortcut::forward) {
-              mk.mark_two(f, l.fwd_c.data(), l.fwd_s.data());
-            } else {
-              mk.mark_two(f, l.bwd_c.data(), l.bwd_s.data());
-            }
-            continue;
-          }
+        const uint32_t e27 = k.forward >= 0 || k.backward >= 0 ? empty_neighbours(acc, v.x(), v.y(), v.z()) : 0;
+        const Shortcut sc = shortcut_of(k, e27);
+        const bool is_short = sc != Shortcut::none;
+        short_list[size_t(n_short)] = i | (sc == Shortcut::backward ? 0x10000 : 0);
+        full_list[size_t(n_full)] = i;
+        n_short += is_short, n_full += !is_short;
+      }
+      shortcuts += n_short;
+      for (int t = 0; t < n_short; ++t) {
+        const int i = short_list[size_t(t)] & 0xffff;
+        const bool back = short_list[size_t(t)] >> 16;
+        const ArcFrame& f = frames[size_t(i)];
+        const Level& l = level(levels_of[size_t(i)]);
+        if (m.prismatic) {
+          const double delta = l.step.delta;
+          if (!back)
+            sample_arc(m, f, cos_d0, sin_d0, l.cos_delta, l.sin_delta, m.d0, delta, 1, mk);
+          else
+            sample_arc(m, f, l.cos_back, l.sin_back, l.cos_delta, l.sin_delta, m.d0 + m.width - delta, delta, 1, mk);
+          continue;
         }
+        mk.mark_two(f, back ? l.bwd_c.data() : l.fwd_c.data(), back ? l.bwd_s.data() : l.fwd_s.data());
+      }
+      for (int t = 0; t < n_full; ++t) {
+        const int i = full_list[size_t(t)];
         if (by_column) {
+          const Vec3i& v = cells[size_t(i)];
           d.tmp.set(v.x(), v.y(), v.z());
           ++pending;
           continue;
         }
-        sweep_full(f);
+        sweep_full(frames[size_t(i)]);
       }
       count = 0;
     };

@@ -33,6 +33,10 @@ TEST(BitOps, Dilate26MatchesReference) {
     const GridGeometry g(Vec3d::Zero(), Vec3d(70 + trial * 7, 20 + trial, 15) * 0.1, 0.1);
     const BitGrid src = random_blobs(g, rng, 6, 1.5 + trial % 3);
     BitGrid tmp(g), fast(g), ref(g);
+    if (trial % 2) {  // dst already holds other cells (the sweep ORs into an accumulator)
+      fast = random_blobs(g, rng, 3, 2.0);
+      ref = fast;
+    }
     dilate26_or(src, box_of(src), tmp, fast);
     reference_dilate26_or(src, ref);
     EXPECT_TRUE(fast == ref) << trial;

@@ -304,28 +304,6 @@ uint32_t empty_neighbours_slow(const BitGrid& grid, int x, int y, int z) {
 
 namespace {
 
-// For each 6-bit mask of separated sides (bit 2a: the moved cube lies strictly above
-// the cell's lower face on axis a, bit 2a+1: strictly below its upper face), the block
-// offsets whose closed cell the moved cube may still touch.
-struct BlockedTable {
-  std::array<uint32_t, 64> blocked{};
-  BlockedTable() {
-    for (int mask = 0; mask < 64; ++mask)
-      for (int o = 0; o < 27; ++o) {
-        const int off[3] = {o % 3 - 1, (o / 3) % 3 - 1, o / 9 - 1};
-        bool separated = false;
-        for (int a = 0; a < 3; ++a)
-          separated |= (off[a] == -1 && (mask >> (2 * a) & 1)) || (off[a] == 1 && (mask >> (2 * a + 1) & 1));
-        if (!separated) blocked[size_t(mask)] |= 1u << o;
-      }
-  }
-};
-
-const BlockedTable& blocked_table() {
-  static const BlockedTable table;
-  return table;
-}
-
 // The separation mask of the moved cube (box of half-extent `half` around the cell centre
 // moved by disp), or -1 when it leaves the open 3x3x3 block.
 inline int moved_cube_mask(const Vec3d& disp, const Vec3d& half) {
@@ -350,13 +328,6 @@ ShortcutMasks shortcut_masks(const SweepMotion& m, const ShortcutStep& s, double
   }
   return {moved_cube_mask(s.R * w_cells - w_cells, s.half_fwd),
           moved_cube_mask(s.R.transpose() * w_cells - w_cells, s.half_bwd)};
-}
-
-Shortcut shortcut_of(const ShortcutMasks& k, uint32_t empty27) {
-  const auto& blocked = blocked_table().blocked;
-  if (k.forward >= 0 && (empty27 & blocked[size_t(k.forward)]) == 0) return Shortcut::forward;
-  if (k.backward >= 0 && (empty27 & blocked[size_t(k.backward)]) == 0) return Shortcut::backward;
-  return Shortcut::none;
 }
 
 Shortcut classify_shortcut(const SweepMotion& m, const ShortcutStep& s, double cell_m, const Vec3d& w_cells,

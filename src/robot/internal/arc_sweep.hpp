@@ -236,7 +236,27 @@ struct ShortcutMasks {
   int forward = -1, backward = -1;
 };
 ShortcutMasks shortcut_masks(const SweepMotion& m, const ShortcutStep& s, double cell_m, const Vec3d& w_cells);
-Shortcut shortcut_of(const ShortcutMasks& k, uint32_t empty27);
+// For each 6-bit mask of separated sides, the block offsets whose closed cell the moved
+// cube may still touch.
+constexpr std::array<uint32_t, 64> make_shortcut_blocked() {
+  std::array<uint32_t, 64> blocked{};
+  for (int mask = 0; mask < 64; ++mask)
+    for (int o = 0; o < 27; ++o) {
+      const int off[3] = {o % 3 - 1, (o / 3) % 3 - 1, o / 9 - 1};
+      bool separated = false;
+      for (int a = 0; a < 3; ++a)
+        separated |= (off[a] == -1 && (mask >> (2 * a) & 1)) || (off[a] == 1 && (mask >> (2 * a + 1) & 1));
+      if (!separated) blocked[size_t(mask)] |= 1u << o;
+    }
+  return blocked;
+}
+inline constexpr std::array<uint32_t, 64> kShortcutBlocked = make_shortcut_blocked();
+// Branch-free: forward if its moved cube stays inside, else backward if that one does.
+inline Shortcut shortcut_of(const ShortcutMasks& k, uint32_t empty27) {
+  const bool fwd = (k.forward >= 0) & ((empty27 & kShortcutBlocked[size_t(k.forward & 63)]) == 0);
+  const bool bwd = (k.backward >= 0) & ((empty27 & kShortcutBlocked[size_t(k.backward & 63)]) == 0);
+  return fwd ? Shortcut::forward : bwd ? Shortcut::backward : Shortcut::none;
+}
 // w_cells: the cell centre minus the axis point, in cells.
 Shortcut classify_shortcut(const SweepMotion& m, const ShortcutStep& s, double cell_m, const Vec3d& w_cells,
                            uint32_t empty27);

@@ -6,6 +6,10 @@
 
 namespace cellguard::robot_internal {
 
+namespace {
+constexpr int kMaxRowWords = 512;  // rows up to 32768 voxels
+}  // namespace
+
 void unite(Box& b, const Box& o) {
   if (is_empty(o)) return;
   grow(b, o[0], o[1], o[2]);
@@ -24,11 +28,13 @@ void clear_box(BitGrid& grid, const Box& b) {
   // Rows of the sweep grids are a few words: plain stores (a memset call per row costs more).
   for (int z = b[2]; z <= b[5]; ++z)
     for (int y = b[1]; y <= b[4]; ++y) {
-      uint64_t* r = grid.row(y, z);
-      if (w1 - w0 < 4) {
-        for (int w = w0; w <= w1; ++w) r[w] = 0;
-      } else {
-        std::fill(r + w0, r + w1 + 1, 0ull);
+      uint64_t* r = grid.row(y, z) + w0;
+      switch (w1 - w0) {  // (a loop here would be turned back into a memset call)
+        case 3: r[3] = 0; [[fallthrough]];
+        case 2: r[2] = 0; [[fallthrough]];
+        case 1: r[1] = 0; [[fallthrough]];
+        case 0: r[0] = 0; break;
+        default: std::fill(r, r + (w1 - w0) + 1, 0ull);
       }
     }
 }
@@ -37,8 +43,10 @@ Box dilate26_or(const BitGrid& src, const Box& sb, BitGrid& tmp, BitGrid& dst) {
   if (is_empty(sb)) return sb;
   const GridGeometry& g = src.geometry();
   const Box ob = expand(sb, 1, g);
-  const int w0 = ob[0] >> 6, w1 = ob[3] >> 6, wpr = src.words_per_row();
-  // Along x, row by row, into tmp.
+  const int w0 = ob[0] >> 6, w1 = ob[3] >> 6, wpr = src.words_per_row(), n = w1 - w0 + 1;
+  assert(n <= kMaxRowWords);
+  // Separable: along x (src rows of sb into tmp), then along y in place in tmp (rows of
+  // ob's y range, sb's z range), then along z into dst (rows of ob).
   for (int z = sb[2]; z <= sb[5]; ++z)
     for (int y = sb[1]; y <= sb[4]; ++y) {
       const uint64_t* s = src.row(y, z);
@@ -49,23 +57,33 @@ Box dilate26_or(const BitGrid& src, const Box& sb, BitGrid& tmp, BitGrid& dst) {
         t[w] = (a | (a << 1) | (lo >> 63) | (a >> 1) | (hi << 63)) & tmp.row_word_mask(w);
       }
     }
-  // Along y and z: each output row ORs the 3x3 rows around it.
+  uint64_t prev[kMaxRowWords], cur[kMaxRowWords];
+  for (int z = sb[2]; z <= sb[5]; ++z) {
+    // prev: the x-dilated row y - 1 before this pass (zero below sb), cur: row y.
+    for (int i = 0; i < n; ++i) prev[i] = 0;
+    for (int i = 0; i < n; ++i) cur[i] = ob[1] >= sb[1] ? tmp.row(ob[1], z)[w0 + i] : 0;
+    for (int y = ob[1]; y <= ob[4]; ++y) {
+      uint64_t* t = tmp.row(y, z) + w0;
+      const uint64_t* next = y + 1 <= sb[4] ? tmp.row(y + 1, z) + w0 : nullptr;
+      for (int i = 0; i < n; ++i) {
+        const uint64_t nx = next ? next[i] : 0;
+        t[i] = prev[i] | cur[i] | nx;
+        prev[i] = cur[i], cur[i] = nx;
+      }
+    }
+  }
   for (int z = ob[2]; z <= ob[5]; ++z)
     for (int y = ob[1]; y <= ob[4]; ++y) {
-      uint64_t* d = dst.row(y, z);
+      uint64_t* d = dst.row(y, z) + w0;
       for (int dz = -1; dz <= 1; ++dz) {
         const int Z = z + dz;
         if (Z < sb[2] || Z > sb[5]) continue;
-        for (int dy = -1; dy <= 1; ++dy) {
-          const int Y = y + dy;
-          if (Y < sb[1] || Y > sb[4]) continue;
-          const uint64_t* t = tmp.row(Y, Z);
-          for (int w = w0; w <= w1; ++w) d[w] |= t[w];
-        }
+        const uint64_t* t = tmp.row(y, Z) + w0;
+        for (int i = 0; i < n; ++i) d[i] |= t[i];
       }
     }
   Box tb = sb;
-  tb[0] = ob[0], tb[3] = ob[3];
+  tb[0] = ob[0], tb[3] = ob[3], tb[1] = ob[1], tb[4] = ob[4];
   clear_box(tmp, tb);
   return ob;
 }
@@ -128,8 +146,6 @@ uint64_t reverse_bits(uint64_t v) {
 }
 
 namespace {
-
-constexpr int kMaxRowWords = 512;  // rows up to 32768 voxels
 
 // Propagates o towards higher bits through runs of free bits f: one multi-word add
 // carries every seed through its run (seeds within a run are restored by the OR).
