@@ -149,6 +149,18 @@ inline v4i vmin(v4i a, v4i b) { return a < b ? a : b; }
 inline v4i vmax(v4i a, v4i b) { return a > b ? a : b; }
 inline int hmin(v4i a) { return std::min(std::min(a[0], a[1]), std::min(a[2], a[3])); }
 inline int hmax(v4i a) { return std::max(std::max(a[0], a[1]), std::max(a[2], a[3])); }
+// Whether the whole circle F0 + cos E1 + sin E2 lies inside [0, dims) on the first `axes`
+// axes with a margin of 0.01 cells (far above the float positions' rounding, < 1e-4
+// cells): then every sample of it is inside the grid.
+inline bool circle_inside(const ArcFrame& f, double nx, double ny, double nz, int axes) {
+  const double dims[3] = {nx, ny, nz};
+  bool inside = true;
+  for (int k = 0; k < axes; ++k) {
+    const double r = std::sqrt(f.E1[k] * f.E1[k] + f.E2[k] * f.E2[k]) + 0.01;
+    inside &= f.F0[k] - r >= 0.0 && f.F0[k] + r < dims[k];
+  }
+  return inside;
+}
 inline v4f load4(const float* p) {
   v4f v;
   __builtin_memcpy(&v, p, sizeof v);
@@ -169,7 +181,20 @@ void SampleMarker::mark_rotation(const ArcFrame& f, const ArcAngles& a) {
   const int64_t wpr = wpr_, nyw = int64_t(ny_i_) * wpr_;
   int64_t outside = 0;
   const int n = a.n;
-  for (int i = 0; i <= n; i += 4) {
+  const bool fast = circle_inside(f, nx_, ny_, nz_, 3);
+  if (fast) {
+    // The whole circle lies inside the grid: no sample needs the bounds test.
+    for (int i = 0; i <= n; i += 4) {
+      const v4f c = load4(a.c + i), s = load4(a.s + i);
+      const v4f X = (F0x + c * E1x) + s * E2x, Y = (F0y + c * E1y) + s * E2y, Z = (F0z + c * E1z) + s * E2z;
+      const v4i x = __builtin_convertvector(X, v4i), y = __builtin_convertvector(Y, v4i),
+                z = __builtin_convertvector(Z, v4i);
+      for (int k = 0; k < 4; ++k) words[int64_t(y[k]) * wpr + int64_t(z[k]) * nyw + (x[k] >> 6)] |= 1ull << (x[k] & 63);
+      lx = vmin(lx, x), ly = vmin(ly, y), lz = vmin(lz, z);
+      hx = vmax(hx, x), hy = vmax(hy, y), hz = vmax(hz, z);
+    }
+  }
+  for (int i = fast ? n + 1 : 0; i <= n; i += 4) {
     const v4f c = load4(a.c + i), s = load4(a.s + i);
     const v4f X = (F0x + c * E1x) + s * E2x, Y = (F0y + c * E1y) + s * E2y, Z = (F0z + c * E1z) + s * E2z;
     const v4i in = (X >= zero) & (X < nx) & (Y >= zero) & (Y < ny) & (Z >= zero) & (Z < nz);
@@ -215,6 +240,7 @@ void SampleMarker::mark_rotation_column(const ArcFrame& f, const ArcAngles& a, c
   if (few)
     for (int k = 0; k < nzs; ++k) off[size_t(k)] = nyi * zs[k] * wpr;
   int px = -1, py = -1;
+  const bool fast = circle_inside(f, nx_, ny_, 0, 2);
   // Sets (x, y) in every listed layer: with few layers at every sample (branch-free), else
   // once per run of samples in the same cell (as the recurrence kernel).
   auto set = [&](int x, int y) {
@@ -228,7 +254,17 @@ void SampleMarker::mark_rotation_column(const ArcFrame& f, const ArcAngles& a, c
     px = x, py = y;
     for (int k = 0; k < nzs; ++k) words[(int64_t(y) + nyi * zs[k]) * wpr + (x >> 6)] |= bit;
   };
-  for (int i = 0; i <= n; i += 4) {
+  if (fast) {
+    // The whole circle lies inside the grid: no sample needs the bounds test.
+    for (int i = 0; i <= n; i += 4) {
+      const v4f c = load4(a.c + i), s = load4(a.s + i);
+      const v4f X = (F0x + c * E1x) + s * E2x, Y = (F0y + c * E1y) + s * E2y;
+      const v4i x = __builtin_convertvector(X, v4i), y = __builtin_convertvector(Y, v4i);
+      for (int k = 0; k < 4; ++k) set(x[k], y[k]);
+      lx = vmin(lx, x), ly = vmin(ly, y), hx = vmax(hx, x), hy = vmax(hy, y);
+    }
+  }
+  for (int i = fast ? n + 1 : 0; i <= n; i += 4) {
     const v4f c = load4(a.c + i), s = load4(a.s + i);
     const v4f X = (F0x + c * E1x) + s * E2x, Y = (F0y + c * E1y) + s * E2y;
     const v4i in = (X >= zero) & (X < nx) & (Y >= zero) & (Y < ny);
@@ -300,34 +336,6 @@ uint32_t empty_neighbours_slow(const BitGrid& grid, int x, int y, int z) {
       }
     }
   return ~set & ((1u << 27) - 1);
-}
-
-namespace {
-
-// The separation mask of the moved cube (box of half-extent `half` around the cell centre
-// moved by disp), or -1 when it leaves the open 3x3x3 block.
-inline int moved_cube_mask(const Vec3d& disp, const Vec3d& half) {
-  constexpr double kMargin = 1e-6;  // cells
-  int mask = 0;
-  bool inside = true;
-  for (int a = 0; a < 3; ++a) {
-    const double lo = 0.5 + disp[a] - half[a], hi = 0.5 + disp[a] + half[a];
-    inside &= lo > -1.0 + kMargin && hi < 2.0 - kMargin;
-    mask |= int(lo > kMargin) << (2 * a);
-    mask |= int(hi < 1.0 - kMargin) << (2 * a + 1);
-  }
-  return inside ? mask : -1;
-}
-
-}  // namespace
-
-ShortcutMasks shortcut_masks(const SweepMotion& m, const ShortcutStep& s, double cell_m, const Vec3d& w_cells) {
-  if (m.prismatic) {
-    const Vec3d d = m.u * (s.delta / cell_m);
-    return {moved_cube_mask(d, s.half_fwd), moved_cube_mask(-d, s.half_bwd)};
-  }
-  return {moved_cube_mask(s.R * w_cells - w_cells, s.half_fwd),
-          moved_cube_mask(s.R.transpose() * w_cells - w_cells, s.half_bwd)};
 }
 
 Shortcut classify_shortcut(const SweepMotion& m, const ShortcutStep& s, double cell_m, const Vec3d& w_cells,

@@ -235,7 +235,30 @@ enum class Shortcut { none, forward, backward };
 struct ShortcutMasks {
   int forward = -1, backward = -1;
 };
-ShortcutMasks shortcut_masks(const SweepMotion& m, const ShortcutStep& s, double cell_m, const Vec3d& w_cells);
+// The separation mask of the moved cube (box of half-extent `half` around the cell centre
+// moved by disp), or -1 when it leaves the open 3x3x3 block.
+inline int moved_cube_mask(const Vec3d& disp, const Vec3d& half) {
+  constexpr double kMargin = 1e-6;  // cells
+  int mask = 0;
+  bool inside = true;
+  for (int a = 0; a < 3; ++a) {
+    const double lo = 0.5 + disp[a] - half[a], hi = 0.5 + disp[a] + half[a];
+    inside &= lo > -1.0 + kMargin && hi < 2.0 - kMargin;
+    mask |= int(lo > kMargin) << (2 * a);
+    mask |= int(hi < 1.0 - kMargin) << (2 * a + 1);
+  }
+  return inside ? mask : -1;
+}
+
+inline ShortcutMasks shortcut_masks(const SweepMotion& m, const ShortcutStep& s, double cell_m, const Vec3d& w_cells) {
+  if (m.prismatic) {
+    const Vec3d d = m.u * (s.delta / cell_m);
+    return {moved_cube_mask(d, s.half_fwd), moved_cube_mask(-d, s.half_bwd)};
+  }
+  return {moved_cube_mask(s.R * w_cells - w_cells, s.half_fwd),
+          moved_cube_mask(s.R.transpose() * w_cells - w_cells, s.half_bwd)};
+}
+
 // For each 6-bit mask of separated sides, the block offsets whose closed cell the moved
 // cube may still touch.
 constexpr std::array<uint32_t, 64> make_shortcut_blocked() {
