@@ -5,40 +5,14 @@
 #include <random>
 
 #include "fusion/internal/integrators.hpp"
+#include "agreement.hpp"
 #include "fusion_test_util.hpp"
 
 namespace cellguard {
 namespace {
 
-enum State { unknown, free_, occupied };
-
-State state_of(float l, const FusionConfig& f) {
-  return l >= f.occupied_threshold ? occupied : l <= f.free_threshold ? free_ : unknown;
-}
-
-struct Agreement {
-  int64_t observed_by_either = 0, same = 0;
-  int64_t ray_occ = 0, both_occ = 0, ray_free = 0, both_free = 0;
-  int64_t proj_free_ray_not_free = 0, proj_occ_ray_free = 0;
-  double share() const { return double(same) / double(observed_by_either); }
-};
-
-Agreement compare(const fusion::FusedGrid& proj, const fusion::FusedGrid& ray, const FusionConfig& f) {
-  Agreement r;
-  for (int64_t i = 0; i < proj.log_odds.size(); ++i) {
-    const State sp = state_of(proj.log_odds[i], f), sr = state_of(ray.log_odds[i], f);
-    if (sp == unknown && sr == unknown) continue;
-    ++r.observed_by_either;
-    r.same += sp == sr;
-    r.ray_occ += sr == occupied;
-    r.both_occ += sr == occupied && sp == occupied;
-    r.ray_free += sr == free_;
-    r.both_free += sr == free_ && sp == free_;
-    r.proj_free_ray_not_free += sp == free_ && sr != free_;
-    r.proj_occ_ray_free += sp == occupied && sr == free_;
-  }
-  return r;
-}
+using fusion_test::Agreement;
+using fusion_test::compare;
 
 // The default workcell's four sensors on the synthetic scene (measured figures in
 // docs/fusion.md). The projective integrator is the ray-cast result minus a conservative
