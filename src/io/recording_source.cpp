@@ -79,8 +79,18 @@ bool RecordingSource::next(CycleInput& in) {
   for (size_t i = 0; i < index_.sensors.size(); ++i) {
     const int row = row_at(int(i), k, t);
     delivered_[i] = row;
-    in.sensors[i].present = row >= 0;
-    if (row >= 0) load_frame(int(i), row, in.sensors[i].frame);
+    SensorSample& sample = in.sensors[i];
+    sample.present = row >= 0;
+    sample.error.clear();
+    if (row < 0) continue;
+    try {
+      load_frame(int(i), row, sample.frame);
+    } catch (const std::exception& e) {
+      // An unreadable or malformed frame file is bad input for this sensor only: it delivers
+      // nothing this cycle (the frame checks halt the robots, with this reason).
+      sample.present = false;
+      sample.error = e.what();
+    }
   }
   for (size_t i = 0; i < index_.robots.size(); ++i) {
     const int row = robot_row_at(int(i), k, t);

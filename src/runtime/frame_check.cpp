@@ -40,7 +40,10 @@ void FrameChecker::check(const CycleInput& in, std::vector<char>& usable, std::v
   for (size_t i = 0; i < n; ++i) {
     const SensorConfig& sc = cfg_.sensors[i];
     if (i >= in.sensors.size() || !in.sensors[i].present) {
-      faults.push_back({FaultKind::missing_frame, sc.id, "no frame delivered"});
+      if (i < in.sensors.size() && !in.sensors[i].error.empty())
+        faults.push_back({FaultKind::invalid_frame, sc.id, in.sensors[i].error});
+      else
+        faults.push_back({FaultKind::missing_frame, sc.id, "no frame delivered"});
       continue;
     }
     const DepthFrame& f = in.sensors[i].frame;

@@ -100,7 +100,7 @@ RunResult run_safety(const Pipeline& pipeline, FrameSource& source, sim::Simulat
       // data; the frame checks turn that into faults and the robots halt.
       in.cycle = k;
       in.time_s = last_time_s + cfg.timing.sensor_period_s;
-      for (auto& s : in.sensors) s.present = false;
+      for (auto& s : in.sensors) s.present = false, s.error = std::string("source error: ") + e.what();
       console.line(fmt::format("source error at cycle {}: {}", k, e.what()));
     }
     if (!more) break;

@@ -2,6 +2,7 @@
 // The pipeline's only view of the world: per cycle, the latest frame of every sensor and
 // the latest joint state of every robot, each with its timestamp. The simulator and the
 // recording reader both implement FrameSource; the pipeline cannot tell them apart.
+#include <string>
 #include <vector>
 
 #include "sensors/depth_frame.hpp"
@@ -11,6 +12,7 @@ namespace cellguard {
 struct SensorSample {
   bool present = false;   // false: the sensor delivered nothing (yet)
   DepthFrame frame;
+  std::string error;      // with !present: why the source could not deliver (bad input), else empty
 };
 
 struct RobotSample {

@@ -148,6 +148,7 @@ bool Simulator::next(CycleInput& in) {
   for (size_t i = 0; i < wc.sensors.size(); ++i) {
     const int64_t k = latest_frame(int(i), t);
     SensorSample& sample = in.sensors[i];
+    sample.error.clear();
     if (k < 0) {
       sample.present = false;
       continue;

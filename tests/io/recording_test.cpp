@@ -169,6 +169,41 @@ TEST(Recording, RoundTripFramesStatesAndLabels) {
   fs::remove_all(dir.parent_path());
 }
 
+// Bad input at run time: an unreadable frame file is that sensor's problem for that cycle
+// only (it delivers nothing, with the reason naming the file); the other sensor and the
+// following cycles are unaffected.
+TEST(Recording, AnUnreadableFrameFileIsThatSensorsErrorForThatCycleOnly) {
+  const fs::path dir = test::fresh_temp_dir("rec_corrupt") / "rec";
+  write_synthetic(dir, 11);
+  const RecordingIndex idx = load_recording_index(dir);
+  const fs::path bad = idx.sensors[0].frames[10].depth_file;
+  { std::ofstream(bad, std::ios::trunc) << "not a png"; }
+  RecordingSource src(dir);
+  CycleInput in;
+  int errors = 0, after = 0;
+  bool seen_bad = false;
+  while (src.next(in)) {
+    const bool on_bad = src.current_frame(0) == 10;
+    if (on_bad) {
+      seen_bad = true;
+      ++errors;
+      EXPECT_FALSE(in.sensors[0].present);
+      EXPECT_NE(in.sensors[0].error.find(bad.filename().string()), std::string::npos) << in.sensors[0].error;
+    } else {
+      EXPECT_TRUE(in.sensors[0].error.empty()) << in.sensors[0].error;
+      if (seen_bad && in.sensors[0].present) ++after;
+    }
+    // (sensor 1 is read as before)
+    EXPECT_TRUE(in.sensors[1].error.empty());
+    if (src.current_frame(1) >= 0) {
+      EXPECT_TRUE(in.sensors[1].present);
+    }
+  }
+  EXPECT_GE(errors, 1);
+  EXPECT_GT(after, 10);  // later frames are read again
+  fs::remove_all(dir.parent_path());
+}
+
 TEST(Recording, ReplayDeliversLatestFrameAtOrBeforeEachCycle) {
   const fs::path dir = test::fresh_temp_dir("rec_replay") / "rec";
   const Truth truth = write_synthetic(dir, 7);
@@ -247,7 +282,7 @@ class FakeLiveSource : public FrameSource {
     in.robots.resize(1);
     // Sensor 0: a new frame every cycle, stamped 4 ms in the future; frozen during 10..14.
     if (k_ < 10 || k_ >= 15)
-      in.sensors[0] = {true, random_frame(rng_, 0, wc_.sensors[0], uint64_t(k_), in.time_s + 0.004)};
+      in.sensors[0] = {true, random_frame(rng_, 0, wc_.sensors[0], uint64_t(k_), in.time_s + 0.004), {}};
     // Sensor 1: every other cycle; absent 20..29 (dropped).
     in.sensors[1].present = !(k_ >= 20 && k_ < 30);
     if (in.sensors[1].present && k_ % 2 == 0)
@@ -392,6 +427,22 @@ void expect_error(const fs::path& dir, const std::vector<std::string>& parts) {
   }
 }
 
+// A frame file that only decoding can find broken: that sensor delivers nothing in the cycles
+// that need it, with the reason (the pipeline turns it into an invalid_frame fault).
+void expect_frame_error(const fs::path& dir, const std::vector<std::string>& parts) {
+  RecordingSource src(dir);
+  CycleInput in;
+  std::string error;
+  while (src.next(in))
+    for (const SensorSample& s : in.sensors)
+      if (!s.error.empty()) {
+        EXPECT_FALSE(s.present);
+        error = s.error;
+      }
+  ASSERT_FALSE(error.empty()) << "no error; expected one mentioning " << parts.front();
+  for (const auto& p : parts) EXPECT_NE(error.find(p), std::string::npos) << error << "\nmissing: " << p;
+}
+
 TEST(Recording, ValidationNamesFileAndKeyPath) {
   const fs::path root = test::fresh_temp_dir("rec_bad");
   int n = 0;
@@ -449,13 +500,13 @@ TEST(Recording, ValidationNamesFileAndKeyPath) {
   replace_in_file(d / "cell.yaml", "width_px: 640, height_px: 480", "width_px: 640, height_px: 400");
   replace_in_file(d / "recording.yaml", "width_px: 640, height_px: 480", "width_px: 640, height_px: 400");
   write_file(d / "kinect" / "frames.csv", "sequence,timestamp_s,depth_file,intensity_file\n1,0,c.tiff,\n");
-  expect_error(d, {"c.tiff", "expected 640x400 (resolution of sensor 'kinect'), got 640x480"});
+  expect_frame_error(d, {"c.tiff", "expected 640x400 (resolution of sensor 'kinect'), got 640x480"});
   d = fresh();  // a truncated PNG: header fine, decoding fails
   {
     const std::string bytes = read_file(d / "kinect" / "b.png");
     write_file(d / "kinect" / "b.png", bytes.substr(0, 200));
   }
-  expect_error(d, {"b.png", "cannot decode"});
+  expect_frame_error(d, {"b.png", "cannot decode"});
   fs::remove_all(root);
 }
 
