@@ -23,6 +23,7 @@ struct RunArgs {
   double voxel_size_m = 0;
   double duration_s = 0;
   std::string background;
+  bool explain = false;
 };
 
 void add_common(CLI::App* cmd, RunArgs& a) {
@@ -32,6 +33,9 @@ void add_common(CLI::App* cmd, RunArgs& a) {
   cmd->add_option("--background", a.background, "start from a stored background file instead of learning one");
   cmd->add_flag("--quiet", a.quiet, "no console output");
   cmd->add_flag("--no-pictures", a.no_pictures, "write no PNG pictures");
+  cmd->add_flag("--explain", a.explain,
+                "on each SLOW/HALT caused by unobserved space, print the path through space not seen free that "
+                "joins it to an access face");
 }
 
 sim::Scenario load_scenario(const RunArgs& a) {
@@ -48,6 +52,7 @@ runtime::RunOptions run_options(const RunArgs& a, const std::string& name) {
   o.realtime = a.realtime;
   o.quiet = a.quiet;
   o.pictures = !a.no_pictures;
+  o.explain = a.explain;
   if (!a.background.empty()) o.background_file = a.background;
   return o;
 }

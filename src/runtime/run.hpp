@@ -44,6 +44,9 @@ struct RunOptions {
   std::function<void(const SafetyCycle&, const CycleReport&)> cycle_hook;
   io::RecordingWriter* recorder = nullptr;  // record every cycle's input (cellguard record)
   bool quantize_mm = true;     // simulator frames are 16-bit mm like a real driver's (lossless recording)
+  // On each change to SLOW or HALT caused by unobserved space: the shortest path through the
+  // foreground from an access face to it, in the state event and on the console (explain.hpp).
+  bool explain = false;
 };
 
 struct RunResult {

@@ -1,5 +1,7 @@
 #include "runtime/sinks.hpp"
 
+#include <algorithm>
+
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -33,7 +35,41 @@ std::ofstream open_or_throw(const std::filesystem::path& file) {
 EventLog::EventLog(const WorkcellConfig& cfg, const std::filesystem::path& file)
     : cfg_(cfg), out_(open_or_throw(file)), last_(cfg.robots.size(), Command::run), seen_(cfg.robots.size(), false) {}
 
-std::vector<std::string> EventLog::add(const CycleReport& r) {
+namespace {
+
+nlohmann::json explain_json(const HidingPath& h) {
+  if (!h.found) return {{"found", false}};
+  nlohmann::json w = nlohmann::json::array();
+  for (const Vec3d& p : h.waypoints_m) w.push_back({p.x(), p.y(), p.z()});
+  return {{"found", true},
+          {"face", to_string(h.face)},
+          {"entry_m", {h.entry_m.x(), h.entry_m.y(), h.entry_m.z()}},
+          {"length_m", h.length_m},
+          {"voxels", h.voxels},
+          {"waypoints_m", w}};
+}
+
+std::string explain_line(const HidingPath& h) {
+  if (!h.found)
+    return "why hidden space holds it: no path through this cycle's foreground joins it to an access face yet "
+           "(it grew from observed foreground nearby, or its way in has been seen free since)";
+  // Up to four waypoints spread evenly between the face and the contact.
+  std::string via;
+  const size_t n = h.waypoints_m.size();
+  const size_t shown = n > 2 ? std::min<size_t>(4, n - 2) : 0;
+  for (size_t j = 1; j <= shown; ++j) {
+    const Vec3d& p = h.waypoints_m[j * (n - 1) / (shown + 1)];
+    via += fmt::format("{}({:.2f}, {:.2f}, {:.2f})", via.empty() ? "" : ", ", p.x(), p.y(), p.z());
+  }
+  return fmt::format("why hidden space holds it: joined to access face {} at ({:.2f}, {:.2f}, {:.2f}) by {:.2f} m of "
+                     "space not seen free{}{}",
+                     to_string(h.face), h.entry_m.x(), h.entry_m.y(), h.entry_m.z(), h.length_m,
+                     via.empty() ? "" : ", via ", via);
+}
+
+}  // namespace
+
+std::vector<std::string> EventLog::add(const CycleReport& r, std::span<const std::optional<HidingPath>> explain) {
   std::vector<std::string> lines;
   for (size_t i = 0; i < r.robots.size() && i < cfg_.robots.size(); ++i) {
     const RobotReport& rr = r.robots[i];
@@ -56,6 +92,16 @@ std::vector<std::string> EventLog::add(const CycleReport& r) {
                                 rr.cause.empty() ? "clear" : rr.cause));
     last_[i] = rr.command;
     seen_[i] = true;
+  }
+  for (size_t i = 0; i < explain.size() && i < cfg_.robots.size(); ++i) {
+    if (!explain[i]) continue;
+    nlohmann::json e = explain_json(*explain[i]);
+    e["type"] = "explain";
+    e["time_s"] = r.time_s;
+    e["cycle"] = r.cycle;
+    e["robot"] = cfg_.robots[i].id;
+    out_ << e.dump() << "\n";
+    lines.push_back(fmt::format("{:8.2f} s  {:<10} {}", r.time_s, cfg_.robots[i].id, explain_line(*explain[i])));
   }
   // Faults: an event at onset and one when cleared, not one per cycle.
   std::map<std::string, double> now;

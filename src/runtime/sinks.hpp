@@ -5,10 +5,13 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "core/workcell_config.hpp"
+#include "runtime/explain.hpp"
 #include "runtime/report.hpp"
 
 namespace cellguard::runtime {
@@ -17,8 +20,9 @@ namespace cellguard::runtime {
 class EventLog {
  public:
   EventLog(const WorkcellConfig& cfg, const std::filesystem::path& file);
-  // Returns human-readable lines for what changed this cycle (for the console).
-  std::vector<std::string> add(const CycleReport& r);
+  // Returns human-readable lines for what changed this cycle (for the console). explain (empty,
+  // or one per robot): hiding paths to log as "explain" events (--explain).
+  std::vector<std::string> add(const CycleReport& r, std::span<const std::optional<HidingPath>> explain = {});
   int fault_events() const { return fault_events_; }
   const std::map<std::string, int>& faults_by_kind() const { return by_kind_; }
 

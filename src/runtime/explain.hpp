@@ -1,0 +1,33 @@
+#pragma once
+// `--explain`: why unobserved space holds a robot. A HALT or SLOW caused by unobserved space
+// says "a person could be hiding here"; the question a user then asks is "how would they have
+// got there unseen?". From an empty start, possibly-a-person space only enters through the
+// access faces and spreads through space that is not seen free (background::ShadowTracker), so
+// there is a path through the foreground from an access face to the contact. The shortest such
+// path (26-connected, through this cycle's foreground) shows which unobserved corridor to cover
+// with a sensor. It is this cycle's foreground, not the set's history: a person who got in
+// earlier through a corridor that has since been seen free shows no path (found = false).
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "core/bit_grid.hpp"
+#include "core/workcell_config.hpp"
+
+namespace cellguard::runtime {
+
+struct HidingPath {
+  bool found = false;
+  int voxels = 0;                  // path length in voxels, contact and face voxel included
+  double length_m = 0.0;           // sum of the steps between voxel centres
+  Vec3d entry_m = Vec3d::Zero();   // the face voxel where the path starts
+  AccessFace face = AccessFace::x_min;
+  std::vector<Vec3d> waypoints_m;  // from the face to the contact, one voxel centre every ~0.25 m
+};
+
+// Breadth-first search from the voxel of contact_m through `foreground` (26-connectivity) to
+// the first voxel on an access-face layer. The contact's own voxel need not be foreground.
+// Allocates (diagnostics on state changes only, never in the cycle).
+HidingPath hiding_path(const BitGrid& foreground, std::span<const AccessFace> faces, const Vec3d& contact_m);
+
+}  // namespace cellguard::runtime
