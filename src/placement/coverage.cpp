@@ -125,6 +125,34 @@ void empty_start_check(const LayoutObservations& obs, const std::vector<BitGrid>
   st.empty_start_person_m3 = double(any.count()) * st.voxel_m3;
 }
 
+// Distance from the voxel boxes of `danger` to the access faces' planes (the faces of the grid
+// box): per face, the gap to the danger voxel nearest to it.
+void face_separation(const BitGrid& danger, std::span<const AccessFace> faces, int sample, CoverageStats& st) {
+  const GridGeometry& g = danger.geometry();
+  int lo[3] = {g.nx(), g.ny(), g.nz()}, hi[3] = {-1, -1, -1};
+  danger.for_each_set([&](int x, int y, int z) {
+    const int v[3] = {x, y, z};
+    for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], v[a]), hi[a] = std::max(hi[a], v[a]);
+  });
+  if (hi[0] < 0) return;
+  const double s = g.voxel_size_m();
+  for (AccessFace f : faces) {
+    double gap = 0.0;
+    switch (f) {
+      case AccessFace::x_min: gap = lo[0] * s; break;
+      case AccessFace::x_max: gap = (g.nx() - 1 - hi[0]) * s; break;
+      case AccessFace::y_min: gap = lo[1] * s; break;
+      case AccessFace::y_max: gap = (g.ny() - 1 - hi[1]) * s; break;
+      case AccessFace::z_max: gap = (g.nz() - 1 - hi[2]) * s; break;
+    }
+    if (st.face_sample < 0 || gap < st.face_separation_m) {
+      st.face_separation_m = gap;
+      st.face_nearest = f;
+      st.face_sample = sample;
+    }
+  }
+}
+
 std::vector<const BitGrid*> enabled_grids(const PoseSample& p, std::span<const char> enabled) {
   std::vector<const BitGrid*> out;
   for (size_t s = 0; s < p.observed.size(); ++s)
@@ -197,7 +225,10 @@ CoverageStats coverage_stats(const LayoutObservations& obs, std::span<const char
       const double wpp = double(zone.count_and(possible)) * st.voxel_m3;
       wpp_sum += wpp;
       st.warning_person_possible_m3_max = std::max(st.warning_person_possible_m3_max, wpp);
-      if (halt && p.danger.word_count() > 0) halt->apply(possible, p.danger, sample, st);
+      if (halt && p.danger.word_count() > 0) {
+        halt->apply(possible, p.danger, sample, st);
+        face_separation(p.danger, obs.access_faces, sample, st);
+      }
     }
     ++sample;
   }

@@ -78,6 +78,13 @@ struct CoverageStats {
   // unobserved pockets that no unobserved path joins to an access face hold nobody. The
   // steady state over the program cycle (the samples repeated until nothing changes, as if
   // people moved infinitely fast), then the support filter. -1: not computed.
+  // With a safety radius: the smallest distance (gap between voxel boxes) from a danger zone to
+  // an access face over all samples, and where. Someone may always stand just outside an access
+  // face, so below the safety radius the robot halts whatever the sensors see. -1: not computed
+  // (no radius, no access face or no danger zone).
+  double face_separation_m = -1.0;
+  AccessFace face_nearest = AccessFace::x_min;
+  int face_sample = -1;
   int empty_start_halt_samples = -1;
   double empty_start_person_m3 = -1.0;      // union over samples
   double empty_start_separation_m = -1.0;

@@ -64,6 +64,14 @@ std::string summary_markdown(const PlacementReport& r) {
                          s.halt_danger_m.x(), s.halt_danger_m.y(), s.halt_danger_m.z(), t);
     }
   }
+  if (s.face_sample >= 0) {
+    const size_t k = size_t(s.face_sample);
+    out += fmt::format("| nearest access face to a danger zone (someone may stand just outside it; below the safety "
+                       "radius the robot halts whatever the sensors see) | {:.2f} m: {} at t = {:.2f} s{} |\n",
+                       s.face_separation_m, to_string(s.face_nearest),
+                       k < r.sample_times_s.size() ? r.sample_times_s[k] : 0.0,
+                       s.face_separation_m < r.observations.safety_radius_m ? " (below the safety radius)" : "");
+  }
   if (s.empty_start_halt_samples >= 0) {
     out += fmt::format("| from an empty start (the runtime after learning: possibly-a-person space enters through the "
                        "access faces, through unobserved space only): possibly a person | {:.3f} m³ |\n",

@@ -273,6 +273,10 @@ TEST(Coverage, FromAnEmptyStartAPocketNoUnobservedPathJoinsToAnAccessFaceHoldsNo
   EXPECT_EQ(coverage_stats(pocket_cell({true, false})).empty_start_halt_samples, 2);
   EXPECT_EQ(coverage_stats(pocket_cell({false, true})).empty_start_halt_samples, 2);
   EXPECT_EQ(coverage_stats(pocket_cell({false, false})).empty_start_halt_samples, 0);
+  // The danger block spans x = 5..6 of 20 voxels: 13 voxels to the x_max face.
+  EXPECT_NEAR(closed.face_separation_m, 1.3, 1e-9);
+  EXPECT_EQ(closed.face_nearest, AccessFace::x_max);
+  EXPECT_EQ(closed.face_sample, 0);
 }
 
 TEST(Coverage, HaltCheckIsOffWithoutASafetyRadius) {
