@@ -1,7 +1,10 @@
 #include "runtime/explain.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <deque>
+
+#include "runtime/pipeline.hpp"
 
 namespace cellguard::runtime {
 
@@ -69,6 +72,32 @@ HidingPath hiding_path(const BitGrid& foreground, std::span<const AccessFace> fa
     prev = c;
   }
   return out;
+}
+
+Explainer::Explainer(double cycle_period_s)
+    : retry_cycles_(std::max(1, int(std::lround(1.0 / std::max(cycle_period_s, 1e-3))))) {}
+
+void Explainer::update(int cycle, const CycleReport& report, const SafetyCycle& state,
+                       std::vector<std::optional<HidingPath>>& out) {
+  out.assign(report.robots.size(), std::nullopt);
+  robots_.resize(report.robots.size());
+  for (size_t r = 0; r < report.robots.size(); ++r) {
+    const RobotReport& rr = report.robots[r];
+    Robot& e = robots_[r];
+    const bool held_by_hidden = rr.command != Command::run && rr.unobserved && !rr.fault;
+    if (!held_by_hidden) {
+      e.explained = Command::run;
+      continue;
+    }
+    const bool due = e.explained != rr.command || (!e.found && cycle - e.cycle >= retry_cycles_);
+    if (!due || !state.background() || r >= state.decisions().size()) continue;
+    for (const auto& contact : state.decisions()[r].cause.contacts) {
+      if (contact.person_point_observed) continue;
+      out[r] = hiding_path(state.foreground().all, state.background()->access_faces(), contact.person_point_m);
+      e = Robot{rr.command, out[r]->found, cycle};
+      break;
+    }
+  }
 }
 
 }  // namespace cellguard::runtime

@@ -8,11 +8,13 @@
 // with a sensor. It is this cycle's foreground, not the set's history: a person who got in
 // earlier through a corridor that has since been seen free shows no path (found = false).
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
 #include "core/bit_grid.hpp"
 #include "core/workcell_config.hpp"
+#include "runtime/report.hpp"
 
 namespace cellguard::runtime {
 
@@ -29,5 +31,27 @@ struct HidingPath {
 // the first voxel on an access-face layer. The contact's own voxel need not be foreground.
 // Allocates (diagnostics on state changes only, never in the cycle).
 HidingPath hiding_path(const BitGrid& foreground, std::span<const AccessFace> faces, const Vec3d& contact_m);
+
+class SafetyCycle;
+
+// When to explain (cellguard run --explain): once per episode of SLOW/HALT caused by
+// unobserved space (when it starts, or when a robot held for another reason becomes held by
+// hidden space), again when the command changes within it, and once a second while no path
+// has been found yet; always from the nearest unobserved contact.
+class Explainer {
+ public:
+  explicit Explainer(double cycle_period_s);
+  // out: one entry per robot, set where this cycle explains something.
+  void update(int cycle, const CycleReport& report, const SafetyCycle& state, std::vector<std::optional<HidingPath>>& out);
+
+ private:
+  struct Robot {
+    Command explained = Command::run;  // RUN: not in an explained episode
+    bool found = false;
+    int cycle = 0;
+  };
+  int retry_cycles_;
+  std::vector<Robot> robots_;
+};
 
 }  // namespace cellguard::runtime

@@ -81,9 +81,7 @@ RunResult run_safety(const Pipeline& pipeline, FrameSource& source, sim::Simulat
   CycleInput in;
   CycleReport report;
   std::vector<std::optional<HidingPath>> explanations;
-  std::vector<Command> explained;  // per robot: the command last explained (RUN: none)
-  std::vector<char> explained_found;
-  std::vector<int> explained_cycle;
+  Explainer explainer(cfg.timing.sensor_period_s);
   std::vector<RobotTruth> truth;
   RunResult result;
   const auto wall_start = std::chrono::steady_clock::now();
@@ -130,34 +128,8 @@ RunResult run_safety(const Pipeline& pipeline, FrameSource& source, sim::Simulat
       truth_monitor->evaluate(gt.person_occupancy, gt.robots, truth);
       truth_ptr = &truth;
     }
-    // --explain: once per episode of SLOW/HALT caused by unobserved space (when it starts, or
-    // when a robot already held for another reason becomes held by hidden space), again when
-    // the command changes within it, and once a second while no path has been found yet.
-    explanations.assign(report.robots.size(), std::nullopt);
-    explained.resize(report.robots.size(), Command::run);
-    explained_found.resize(report.robots.size(), false);
-    explained_cycle.resize(report.robots.size(), 0);
-    for (size_t r = 0; r < report.robots.size(); ++r) {
-      const RobotReport& rr = report.robots[r];
-      const bool held_by_hidden = rr.command != Command::run && rr.unobserved && !rr.fault;
-      const int retry_cycles = std::max(1, int(std::lround(1.0 / cfg.timing.sensor_period_s)));
-      const bool due = held_by_hidden && (explained[r] != rr.command ||
-                                          (!explained_found[r] && k - explained_cycle[r] >= retry_cycles));
-      if (!held_by_hidden) explained[r] = Command::run;
-      if (!options.explain || !due || !cycle.background() || r >= cycle.decisions().size()) continue;
-      {
-        const auto& contacts = cycle.decisions()[r].cause.contacts;
-        for (const auto& contact : contacts)  // the nearest unobserved contact
-          if (!contact.person_point_observed) {
-            explanations[r] = hiding_path(cycle.foreground().all, cycle.background()->access_faces(),
-                                          contact.person_point_m);
-            explained[r] = rr.command;
-            explained_found[r] = explanations[r]->found;
-            explained_cycle[r] = k;
-            break;
-          }
-      }
-    }
+    if (options.explain) explainer.update(k, report, cycle, explanations);
+    else explanations.clear();
     for (const auto& line : events.add(report, explanations)) console.line(line);
     csv.add(report);
     summary.add(report, truth_ptr);

@@ -1,7 +1,17 @@
 // The hiding path of --explain (runtime/explain.hpp) on hand-made foregrounds.
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include <nlohmann/json.hpp>
 
 #include "runtime/explain.hpp"
+#include "runtime/run.hpp"
+#include "sim/scenario.hpp"
+#include "sim/simulator.hpp"
 
 namespace cellguard::runtime {
 namespace {
@@ -46,6 +56,58 @@ TEST(HidingPath, NoPathWhenTheCorridorIsSeenFreeOrTheFaceIsNotAnAccessFace) {
   ASSERT_TRUE(on_face.found);
   EXPECT_EQ(on_face.voxels, 1);
   EXPECT_DOUBLE_EQ(on_face.length_m, 0.0);
+}
+
+
+// cellguard run --explain end to end: the default cell (held by hidden space from the start,
+// docs/placement.md) at quarter resolution and 10 cm voxels, nobody inside. Each explain event
+// names the robot and either a path from an access face (its entry on that face's layer) or
+// none; while none is found, the explanation is retried once a second, not every cycle.
+TEST(Explain, TheDefaultCellsHoldIsExplainedOnceAndRetriedOnceASecond) {
+  sim::Scenario sc = sim::default_scenario();
+  for (auto& s : sc.workcell.sensors) {
+    s.width_px /= 4, s.height_px /= 4;
+    s.intrinsics.fx /= 4, s.intrinsics.fy /= 4;
+    s.intrinsics.cx = (s.intrinsics.cx + 0.5) / 4 - 0.5, s.intrinsics.cy = (s.intrinsics.cy + 0.5) / 4 - 0.5;
+  }
+  set_voxel_size(sc.workcell, 0.10);
+  sc.workcell.timing.cycle_deadline_s = 60.0;
+  sc.workcell.background.learn_frames = 3;
+  sc.people.clear();
+  sc.duration_s = 3.0;
+  Pipeline pipeline(sc.workcell);
+  sim::Simulator sim(sc);
+  RunOptions o;
+  o.out_dir = std::filesystem::temp_directory_path() / ("cg_explain_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(o.out_dir);
+  o.quiet = true;
+  o.pictures = false;
+  o.explain = true;
+  run_safety(pipeline, sim, &sim, nullptr, o);
+  std::ifstream ev(o.out_dir / "events.jsonl");
+  std::vector<nlohmann::json> explains;
+  for (std::string line; std::getline(ev, line);) {
+    const auto e = nlohmann::json::parse(line);
+    if (e["type"] == "explain") explains.push_back(e);
+  }
+  ASSERT_FALSE(explains.empty());
+  const int period_cycles = int(std::lround(1.0 / sc.workcell.timing.sensor_period_s));
+  for (size_t i = 0; i < explains.size(); ++i) {
+    const auto& e = explains[i];
+    EXPECT_EQ(e["robot"], "ur10e");
+    if (e["found"].get<bool>()) {
+      EXPECT_GT(e["length_m"].get<double>(), -1e-9);
+      EXPECT_GE(e["voxels"].get<int>(), 1);
+      EXPECT_GE(e["waypoints_m"].size(), 1u);
+      const double x = e["entry_m"][0].get<double>(), y = e["entry_m"][1].get<double>();
+      EXPECT_TRUE(std::abs(std::abs(x) - 1.95) < 1e-6 || std::abs(std::abs(y) - 1.95) < 1e-6) << e.dump();
+      EXPECT_EQ(i + 1, explains.size()) << "a found path is not explained again in the same episode";
+    }
+    if (i > 0) {
+      EXPECT_GE(e["cycle"].get<int>() - explains[i - 1]["cycle"].get<int>(), period_cycles);
+    }
+  }
+  std::filesystem::remove_all(o.out_dir);
 }
 
 }  // namespace
