@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <cassert>
 #include <deque>
+#include <limits>
 
 #include "background/internal/bit_rows.hpp"
+#include "background/internal/support_kernels.hpp"
 
 namespace cellguard::background {
 
@@ -151,6 +153,40 @@ void accessible_space_reference(const BitGrid& passable, std::span<const AccessF
         queue.push_back(n);
       }
     }
+  }
+}
+
+void connected_26(const BitGrid& seeds, const BitGrid& passable, BitGrid& out) {
+  const GridGeometry& g = passable.geometry();
+  BitGrid start(seeds);
+  start &= passable;
+  BitGrid remaining(passable);
+  remaining.and_not(start);
+  internal::GeodesicGrowth(g).grow(start, remaining, std::numeric_limits<int>::max());
+  out.copy_from(passable);  // reached = seeds' ∪ (passable ∖ seeds' ∖ remaining) = passable ∖ remaining
+  out.and_not(remaining);
+}
+
+void connected_26_reference(const BitGrid& seeds, const BitGrid& passable, BitGrid& out) {
+  const GridGeometry& g = passable.geometry();
+  out = BitGrid(g);
+  std::deque<Vec3i> queue;
+  seeds.for_each_set([&](int x, int y, int z) {
+    if (!passable.test(x, y, z)) return;
+    out.set(x, y, z);
+    queue.push_back(Vec3i(x, y, z));
+  });
+  while (!queue.empty()) {
+    const Vec3i v = queue.front();
+    queue.pop_front();
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const Vec3i w = v + Vec3i(dx, dy, dz);
+          if (!g.contains(w) || !passable.test(w) || out.test(w)) continue;
+          out.set(w);
+          queue.push_back(w);
+        }
   }
 }
 

@@ -51,6 +51,15 @@ void close_one_voxel_gaps(const BitGrid& walls, BitGrid& out);
 // Reference twin: voxel by voxel.
 void close_one_voxel_gaps_reference(const BitGrid& walls, BitGrid& out);
 
+// out = every passable voxel joined to seeds ∧ passable by a 26-connected path through passable
+// voxels (seeds outside passable join nothing): where the shadow tracker's cube dilation,
+// masked with the same passable set every cycle, ends up. Runs the support filter's geodesic
+// growth kernel without a step bound; allocates its scratch (offline analyses, not the cycle).
+void connected_26(const BitGrid& seeds, const BitGrid& passable, BitGrid& out);
+
+// Reference twin: breadth-first search voxel by voxel (tests only).
+void connected_26_reference(const BitGrid& seeds, const BitGrid& passable, BitGrid& out);
+
 // Sets, in `out`, the voxels of the one-voxel layer of each face in `faces` (not cleared first).
 void mark_face_layers(std::span<const AccessFace> faces, BitGrid& out);
 

@@ -5,7 +5,6 @@
 #include <stdexcept>
 
 #include "background/accessibility.hpp"
-#include "background/dilation.hpp"
 #include "background/support.hpp"
 #include "safety/safety_zone.hpp"
 #include "safety/voxel_set_index.hpp"
@@ -39,18 +38,7 @@ namespace {
 class HaltCheck {
  public:
   HaltCheck(const GridGeometry& g, double radius_m) : radius_(radius_m, g.voxel_size_m()), a_(g), b_(g) {}
-  struct Result {
-    int* samples;
-    double* separation_m;
-    int* sample;
-    Vec3d* person_m;
-    Vec3d* danger_m;
-  };
-  void apply(const BitGrid& possible, const BitGrid& danger, int k, CoverageStats& st) {
-    apply(possible, danger, k, Result{&st.halt_samples, &st.halt_separation_m, &st.halt_sample, &st.halt_person_m,
-                                      &st.halt_danger_m});
-  }
-  void apply(const BitGrid& possible, const BitGrid& danger, int k, const Result& st) {
+  void apply(const BitGrid& possible, const BitGrid& danger, int k, HaltStats& st) {
     const GridGeometry& g = possible.geometry();
     if (danger.count() == 0 || possible.count() == 0) return;
     int64_t gap2 = 0;
@@ -67,11 +55,11 @@ class HaltCheck {
       const safety::GapQueryResult r = safety::min_cube_gap(ia_, ib_, scratch_);
       gap2 = r.gap2, pv = r.a, dv = r.b;
     }
-    if (radius_.covers(gap2)) ++*st.samples;
+    if (radius_.covers(gap2)) ++st.samples;
     const double sep = std::sqrt(double(gap2)) * g.voxel_size_m();
-    if (*st.sample < 0 || sep < *st.separation_m) {
-      *st.separation_m = sep, *st.sample = k;
-      *st.person_m = g.center_of(pv), *st.danger_m = g.center_of(dv);
+    if (st.sample < 0 || sep < st.separation_m) {
+      st.separation_m = sep, st.sample = k;
+      st.person_m = g.center_of(pv), st.danger_m = g.center_of(dv);
     }
   }
 
@@ -82,45 +70,31 @@ class HaltCheck {
   safety::GapQueryScratch scratch_;
 };
 
-// out = the voxels of `passable` joined to `seeds ∧ passable` by 26-connected paths through
-// passable voxels (what the shadow tracker's cube dilation reaches, cycle after cycle).
-void flood26(const BitGrid& seeds, const BitGrid& passable, BitGrid& tmp, BitGrid& grown, BitGrid& out) {
-  out.copy_from(seeds);
-  out &= passable;
-  for (int64_t n = out.count(), prev = -1; n != prev; prev = n, n = out.count()) {
-    background::dilate_cube(out, 1, tmp, grown);
-    grown &= passable;
-    out.copy_from(grown);
-  }
-}
-
-// The empty-start steady state (CoverageStats::empty_start_*): P over the samples in program
-// order, each sample's P = flood from (previous P ∪ access-face layers) through its
-// unobserved space, repeated over the cycle until a whole pass changes nothing.
+// The empty-start steady state (CoverageStats::empty_start): P over the samples in program
+// order, each sample's P = what (previous P ∪ access-face layers) reaches through its
+// unobserved space, repeated over the cycle until a whole pass changes nothing. The sets only
+// grow from pass to pass and are bounded, so this ends.
 void empty_start_check(const LayoutObservations& obs, const std::vector<BitGrid>& unobserved,
                        background::SupportFilter& support, HaltCheck& halt, CoverageStats& st) {
   const GridGeometry& g = obs.grid();
-  BitGrid faces(g), seeds(g), tmp(g), grown(g), p(g), any(g);
+  BitGrid faces(g), seeds(g), p(g), any(g);
   background::mark_face_layers(obs.access_faces, faces);
   std::vector<BitGrid> last(unobserved.size(), BitGrid(g));
-  for (int pass = 0; pass < 8; ++pass) {
-    bool changed = false;
+  for (bool changed = true; changed;) {
+    changed = false;
     for (size_t s = 0; s < unobserved.size(); ++s) {
       seeds.copy_from(p);
       seeds |= faces;
-      flood26(seeds, unobserved[s], tmp, grown, p);
+      background::connected_26(seeds, unobserved[s], p);
       changed |= !(p == last[s]);
       last[s].copy_from(p);
     }
-    if (!changed) break;
   }
-  st.empty_start_halt_samples = 0;
-  const HaltCheck::Result r{&st.empty_start_halt_samples, &st.empty_start_separation_m, &st.empty_start_sample,
-                            &st.empty_start_person_point_m, &st.empty_start_danger_point_m};
+  st.empty_start.samples = 0;
   for (size_t s = 0; s < last.size(); ++s) {
     support.apply(last[s], last[s]);
     any |= last[s];
-    if (obs.poses[s].danger.word_count() > 0) halt.apply(last[s], obs.poses[s].danger, int(s), r);
+    if (obs.poses[s].danger.word_count() > 0) halt.apply(last[s], obs.poses[s].danger, int(s), st.empty_start);
   }
   st.empty_start_person_m3 = double(any.count()) * st.voxel_m3;
 }
@@ -188,7 +162,7 @@ CoverageStats coverage_stats(const LayoutObservations& obs, std::span<const char
   BitGrid possible(g), person_any(g);
   if (obs.people) support.emplace(g, *obs.people, obs.access_faces), st.warning_person_possible_m3_max = 0.0;
   std::optional<HaltCheck> halt;
-  if (obs.people && obs.safety_radius_m >= 0.0) halt.emplace(g, obs.safety_radius_m), st.halt_samples = 0;
+  if (obs.people && obs.safety_radius_m >= 0.0) halt.emplace(g, obs.safety_radius_m), st.halt.samples = 0;
   int sample = 0;
   std::vector<BitGrid> unobserved_at;  // per sample, for the empty-start check
   int64_t warning_ge[kMaxRedundancy + 1] = {0, 0, 0, 0};
@@ -226,7 +200,7 @@ CoverageStats coverage_stats(const LayoutObservations& obs, std::span<const char
       wpp_sum += wpp;
       st.warning_person_possible_m3_max = std::max(st.warning_person_possible_m3_max, wpp);
       if (halt && p.danger.word_count() > 0) {
-        halt->apply(possible, p.danger, sample, st);
+        halt->apply(possible, p.danger, sample, st.halt);
         face_separation(p.danger, obs.access_faces, sample, st);
       }
     }

@@ -43,6 +43,15 @@ struct LayoutObservations {
   const GridGeometry& grid() const { return static_occupied.geometry(); }
 };
 
+// Result of one halt check over the pose samples.
+struct HaltStats {
+  int samples = -1;             // samples at which the robot halts; -1: not computed
+  double separation_m = -1.0;   // smallest separation over all samples (cube gap, 0 = overlap)
+  int sample = -1;              // the sample of separation_m
+  Vec3d person_m = Vec3d::Zero();  // where: the possibly-a-person voxel ...
+  Vec3d danger_m = Vec3d::Zero();  // ... and the danger-zone voxel
+};
+
 struct CoverageStats {
   double voxel_m3 = 0.0;
   double monitored_m3 = 0.0;    // the grid box
@@ -65,19 +74,17 @@ struct CoverageStats {
   double warning_person_possible_m3_max = -1.0;
   // Halt check (people and safety_radius_m >= 0): the samples at which possibly-a-person
   // space comes within the safety radius of a danger zone, so that the runtime would halt
-  // the robot in the empty cell; the smallest such separation (cube gap, 0 = overlap) over
-  // all samples and where it lies. -1: not computed.
-  int halt_samples = -1;
-  double halt_separation_m = -1.0;
-  int halt_sample = -1;            // the sample of halt_separation_m
-  Vec3d halt_person_m = Vec3d::Zero();
-  Vec3d halt_danger_m = Vec3d::Zero();
+  // the robot in the empty cell, for the static view (every unobserved accessible pocket).
+  HaltStats halt;
   // The same check from an empty start, which is how the runtime starts after learning the
   // background (background::ShadowTracker::assume_empty_cell): possibly-a-person space
   // enters only through the access faces and spreads only through unobserved space, so
   // unobserved pockets that no unobserved path joins to an access face hold nobody. The
   // steady state over the program cycle (the samples repeated until nothing changes, as if
-  // people moved infinitely fast), then the support filter. -1: not computed.
+  // people moved infinitely fast), then the support filter; its volume is the union over
+  // samples. -1: not computed.
+  HaltStats empty_start;
+  double empty_start_person_m3 = -1.0;
   // With a safety radius: the smallest distance (gap between voxel boxes) from a danger zone to
   // an access face over all samples, and where. Someone may always stand just outside an access
   // face, so below the safety radius the robot halts whatever the sensors see. -1: not computed
@@ -85,12 +92,6 @@ struct CoverageStats {
   double face_separation_m = -1.0;
   AccessFace face_nearest = AccessFace::x_min;
   int face_sample = -1;
-  int empty_start_halt_samples = -1;
-  double empty_start_person_m3 = -1.0;      // union over samples
-  double empty_start_separation_m = -1.0;
-  int empty_start_sample = -1;
-  Vec3d empty_start_person_point_m = Vec3d::Zero();
-  Vec3d empty_start_danger_point_m = Vec3d::Zero();
   int64_t warning_ge2_voxels = 0;  // the --suggest objective: sum over samples
   int64_t warning_voxels = 0;
 };

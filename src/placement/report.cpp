@@ -52,40 +52,31 @@ std::string summary_markdown(const PlacementReport& r) {
     out += fmt::format("| warning zones possibly a person (mean / worst sample) | {:.4f} / {:.4f} m³ |\n",
                        s.warning_person_possible_m3_mean, s.warning_person_possible_m3_max);
   }
-  if (s.halt_samples >= 0) {
-    out += fmt::format("| samples at which possibly a person comes within the safety radius ({:.2f} m) of a danger "
+  const auto sample_time = [&](int k) {
+    return k >= 0 && size_t(k) < r.sample_times_s.size() ? r.sample_times_s[size_t(k)] : 0.0;
+  };
+  // The rows of one halt check; label prefixes them ("" for the static view).
+  const auto halt_rows = [&](const HaltStats& h, const std::string& label) {
+    out += fmt::format("| {}samples at which possibly a person comes within the safety radius ({:.2f} m) of a danger "
                        "zone: the robot halts in the empty cell | {} of {} |\n",
-                       r.observations.safety_radius_m, s.halt_samples, r.observations.poses.size());
-    if (s.halt_sample >= 0) {
-      const double t = size_t(s.halt_sample) < r.sample_times_s.size() ? r.sample_times_s[size_t(s.halt_sample)] : 0.0;
-      out += fmt::format("| closest possibly-a-person voxel to a danger zone | {:.2f} m: ({:.2f}, {:.2f}, {:.2f}) to "
+                       label, r.observations.safety_radius_m, h.samples, r.observations.poses.size());
+    if (h.sample >= 0)
+      out += fmt::format("| {}closest possibly-a-person voxel to a danger zone | {:.2f} m: ({:.2f}, {:.2f}, {:.2f}) to "
                          "({:.2f}, {:.2f}, {:.2f}) at t = {:.2f} s |\n",
-                         s.halt_separation_m, s.halt_person_m.x(), s.halt_person_m.y(), s.halt_person_m.z(),
-                         s.halt_danger_m.x(), s.halt_danger_m.y(), s.halt_danger_m.z(), t);
-    }
-  }
-  if (s.face_sample >= 0) {
-    const size_t k = size_t(s.face_sample);
+                         label, h.separation_m, h.person_m.x(), h.person_m.y(), h.person_m.z(), h.danger_m.x(),
+                         h.danger_m.y(), h.danger_m.z(), sample_time(h.sample));
+  };
+  if (s.halt.samples >= 0) halt_rows(s.halt, "");
+  if (s.face_sample >= 0)
     out += fmt::format("| nearest access face to a danger zone (someone may stand just outside it; below the safety "
                        "radius the robot halts whatever the sensors see) | {:.2f} m: {} at t = {:.2f} s{} |\n",
-                       s.face_separation_m, to_string(s.face_nearest),
-                       k < r.sample_times_s.size() ? r.sample_times_s[k] : 0.0,
+                       s.face_separation_m, to_string(s.face_nearest), sample_time(s.face_sample),
                        s.face_separation_m < r.observations.safety_radius_m ? " (below the safety radius)" : "");
-  }
-  if (s.empty_start_halt_samples >= 0) {
+  if (s.empty_start.samples >= 0) {
     out += fmt::format("| from an empty start (the runtime after learning: possibly-a-person space enters through the "
                        "access faces, through unobserved space only): possibly a person | {:.3f} m³ |\n",
                        s.empty_start_person_m3);
-    out += fmt::format("| from an empty start: samples at which the robot halts in the empty cell | {} of {} |\n",
-                       s.empty_start_halt_samples, r.observations.poses.size());
-    if (s.empty_start_sample >= 0) {
-      const Vec3d &a = s.empty_start_person_point_m, &b = s.empty_start_danger_point_m;
-      const size_t k = size_t(s.empty_start_sample);
-      out += fmt::format("| from an empty start: closest possibly-a-person voxel to a danger zone | {:.2f} m: ({:.2f}, "
-                         "{:.2f}, {:.2f}) to ({:.2f}, {:.2f}, {:.2f}) at t = {:.2f} s |\n",
-                         s.empty_start_separation_m, a.x(), a.y(), a.z(), b.x(), b.y(), b.z(),
-                         k < r.sample_times_s.size() ? r.sample_times_s[k] : 0.0);
-    }
+    halt_rows(s.empty_start, "from an empty start: ");
   }
   out += fmt::format("| worst height (most unobserved accessible volume) | {:.3f} m |\n\n", worst_height_m(r));
   out += "Single-fault view (the layout with one sensor failed):\n\n";
@@ -115,9 +106,15 @@ void stats_rows(std::ostream& os, const std::string& prefix, const CoverageStats
     os << prefix << "warning_person_possible_m3_mean," << s.warning_person_possible_m3_mean << "\n";
     os << prefix << "warning_person_possible_m3_max," << s.warning_person_possible_m3_max << "\n";
   }
-  if (s.halt_samples >= 0) {
-    os << prefix << "halt_samples," << s.halt_samples << "\n";
-    os << prefix << "halt_separation_m," << s.halt_separation_m << "\n";
+  if (s.halt.samples >= 0) {
+    os << prefix << "halt_samples," << s.halt.samples << "\n";
+    os << prefix << "halt_separation_m," << s.halt.separation_m << "\n";
+  }
+  if (s.face_sample >= 0) os << prefix << "access_face_separation_m," << s.face_separation_m << "\n";
+  if (s.empty_start.samples >= 0) {
+    os << prefix << "empty_start_person_possible_m3," << s.empty_start_person_m3 << "\n";
+    os << prefix << "empty_start_halt_samples," << s.empty_start.samples << "\n";
+    os << prefix << "empty_start_halt_separation_m," << s.empty_start.separation_m << "\n";
   }
 }
 

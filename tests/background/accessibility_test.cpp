@@ -82,6 +82,34 @@ TEST(AccessibleSpace, MatchesBfsReferenceOnRandomGrids) {
   EXPECT_EQ(cases, 400);
 }
 
+// The 26-connected flood (the support filter's growth kernel, unbounded) against its BFS twin:
+// random passable sets around the percolation threshold of 26-connectivity (low densities:
+// diagonal-only joins matter), random seeds, some outside the passable set.
+TEST(Connected26, MatchesBfsReferenceOnRandomGrids) {
+  std::mt19937_64 rng(26);
+  const int nxs[] = {1, 5, 63, 64, 65, 100, 130};
+  for (int iter = 0; iter < 300; ++iter) {
+    const int nx = nxs[iter % 7];
+    const int ny = 1 + int(rng() % 14), nz = 1 + int(rng() % 10);
+    const GridGeometry g(Vec3d::Zero(), Vec3d(nx, ny, nz) * 0.1, 0.1);
+    const double density = 0.1 + 0.4 * double(rng() % 1000) / 1000.0;
+    const BitGrid passable = random_grid(g, density, rng);
+    const BitGrid seeds = random_grid(g, 0.002 + 0.02 * double(rng() % 100) / 100.0, rng);
+    BitGrid fast(g), ref;
+    connected_26(seeds, passable, fast);
+    connected_26_reference(seeds, passable, ref);
+    ASSERT_EQ(fast, ref) << "case " << iter << " dims " << nx << "x" << ny << "x" << nz;
+    ASSERT_TRUE(testing::padding_clean(fast));
+  }
+  // A diagonal staircase is one 26-connected path but no 6-connected one.
+  const GridGeometry g(Vec3d::Zero(), Vec3d(1.0, 1.0, 1.0), 0.1);
+  BitGrid stairs(g), seed(g), out(g);
+  for (int i = 0; i < 10; ++i) stairs.set(i, i, i);
+  seed.set(0, 0, 0);
+  connected_26(seed, stairs, out);
+  EXPECT_EQ(out, stairs);
+}
+
 // A spiral corridor forces paths that turn back in every direction (many sweeps).
 TEST(AccessibleSpace, MatchesReferenceOnMazes) {
   std::mt19937_64 rng(7);

@@ -220,11 +220,11 @@ TEST(Coverage, HaltCheckIsTheSafetyRadiusBetweenPossiblyAPersonAndTheDangerZone)
     obs.poses.push_back(p);
     const CoverageStats st = coverage_stats(obs);
     const int gap = std::max(0, k - 3);
-    EXPECT_EQ(st.halt_samples, gap * 0.1 <= 0.35 + 1e-9 ? 1 : 0) << k;
-    EXPECT_NEAR(st.halt_separation_m, gap * 0.1, 1e-9) << k;
-    EXPECT_EQ(st.halt_sample, 0);
-    EXPECT_LT(st.halt_person_m.x(), 0.3) << k;
-    EXPECT_GT(st.halt_danger_m.x(), 0.1 * k - 1e-9) << k;
+    EXPECT_EQ(st.halt.samples, gap * 0.1 <= 0.35 + 1e-9 ? 1 : 0) << k;
+    EXPECT_NEAR(st.halt.separation_m, gap * 0.1, 1e-9) << k;
+    EXPECT_EQ(st.halt.sample, 0);
+    EXPECT_LT(st.halt.person_m.x(), 0.3) << k;
+    EXPECT_GT(st.halt.danger_m.x(), 0.1 * k - 1e-9) << k;
   }
 }
 
@@ -260,19 +260,19 @@ TEST(Coverage, FromAnEmptyStartAPocketNoUnobservedPathJoinsToAnAccessFaceHoldsNo
   // The static check counts the pocket (a person could stand there); from an empty start
   // nobody can get into it without being seen, so the robot runs.
   const CoverageStats closed = coverage_stats(pocket_cell({false}));
-  EXPECT_EQ(closed.halt_samples, 1);
-  EXPECT_EQ(closed.empty_start_halt_samples, 0);
+  EXPECT_EQ(closed.halt.samples, 1);
+  EXPECT_EQ(closed.empty_start.samples, 0);
   EXPECT_NEAR(closed.empty_start_person_m3, 0.0, 1e-12);
   // An unobserved corridor to the access face lets someone in: the pocket halts the robot.
   const CoverageStats open = coverage_stats(pocket_cell({true}));
-  EXPECT_EQ(open.empty_start_halt_samples, 1);
-  EXPECT_NEAR(open.empty_start_separation_m, 0.2, 1e-9);
-  EXPECT_LT(open.empty_start_person_point_m.x(), 0.3);
+  EXPECT_EQ(open.empty_start.samples, 1);
+  EXPECT_NEAR(open.empty_start.separation_m, 0.2, 1e-9);
+  EXPECT_LT(open.empty_start.person_m.x(), 0.3);
   // Someone who got in while the corridor was open is still in the pocket once it closes
   // (the pocket is never seen): both samples halt, whichever comes first in the cycle.
-  EXPECT_EQ(coverage_stats(pocket_cell({true, false})).empty_start_halt_samples, 2);
-  EXPECT_EQ(coverage_stats(pocket_cell({false, true})).empty_start_halt_samples, 2);
-  EXPECT_EQ(coverage_stats(pocket_cell({false, false})).empty_start_halt_samples, 0);
+  EXPECT_EQ(coverage_stats(pocket_cell({true, false})).empty_start.samples, 2);
+  EXPECT_EQ(coverage_stats(pocket_cell({false, true})).empty_start.samples, 2);
+  EXPECT_EQ(coverage_stats(pocket_cell({false, false})).empty_start.samples, 0);
   // The danger block spans x = 5..6 of 20 voxels: 13 voxels to the x_max face.
   EXPECT_NEAR(closed.face_separation_m, 1.3, 1e-9);
   EXPECT_EQ(closed.face_nearest, AccessFace::x_max);
@@ -287,8 +287,8 @@ TEST(Coverage, HaltCheckIsOffWithoutASafetyRadius) {
   obs.people = PeopleConfig{};
   PoseSample p{{BitGrid(g)}, BitGrid(g), BitGrid(g), BitGrid(g)};
   obs.poses.push_back(p);
-  EXPECT_EQ(coverage_stats(obs).halt_samples, -1);
-  EXPECT_EQ(coverage_stats(obs).empty_start_halt_samples, -1);
+  EXPECT_EQ(coverage_stats(obs).halt.samples, -1);
+  EXPECT_EQ(coverage_stats(obs).empty_start.samples, -1);
 }
 
 }  // namespace
