@@ -52,6 +52,17 @@ void close_one_voxel_gaps_reference(const BitGrid& walls, BitGrid& out) {
           out.set(x, y, z);
 }
 
+bool in_face_layer(const GridGeometry& g, AccessFace f, const Vec3i& v) {
+  switch (f) {
+    case AccessFace::x_min: return v.x() == 0;
+    case AccessFace::x_max: return v.x() == g.nx() - 1;
+    case AccessFace::y_min: return v.y() == 0;
+    case AccessFace::y_max: return v.y() == g.ny() - 1;
+    case AccessFace::z_max: return v.z() == g.nz() - 1;
+  }
+  return false;
+}
+
 void mark_face_layers(std::span<const AccessFace> faces, BitGrid& out) {
   const GridGeometry& g = out.geometry();
   const int W = out.words_per_row();

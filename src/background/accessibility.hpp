@@ -60,6 +60,9 @@ void connected_26(const BitGrid& seeds, const BitGrid& passable, BitGrid& out);
 // Reference twin: breadth-first search voxel by voxel (tests only).
 void connected_26_reference(const BitGrid& seeds, const BitGrid& passable, BitGrid& out);
 
+// Whether voxel v lies in the one-voxel layer of face f (what mark_face_layers sets).
+bool in_face_layer(const GridGeometry& g, AccessFace f, const Vec3i& v);
+
 // Sets, in `out`, the voxels of the one-voxel layer of each face in `faces` (not cleared first).
 void mark_face_layers(std::span<const AccessFace> faces, BitGrid& out);
 

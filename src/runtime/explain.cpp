@@ -4,6 +4,7 @@
 #include <cmath>
 #include <deque>
 
+#include "background/accessibility.hpp"
 #include "runtime/pipeline.hpp"
 
 namespace cellguard::runtime {
@@ -13,10 +14,7 @@ namespace {
 // The access face whose layer holds voxel v (the first one, in the order faces lists them).
 bool on_face(const GridGeometry& g, std::span<const AccessFace> faces, const Vec3i& v, AccessFace& which) {
   for (AccessFace f : faces) {
-    const bool on = (f == AccessFace::x_min && v.x() == 0) || (f == AccessFace::x_max && v.x() == g.nx() - 1) ||
-                    (f == AccessFace::y_min && v.y() == 0) || (f == AccessFace::y_max && v.y() == g.ny() - 1) ||
-                    (f == AccessFace::z_max && v.z() == g.nz() - 1);
-    if (on) {
+    if (background::in_face_layer(g, f, v)) {
       which = f;
       return true;
     }

@@ -110,6 +110,19 @@ TEST(Connected26, MatchesBfsReferenceOnRandomGrids) {
   EXPECT_EQ(out, stairs);
 }
 
+// in_face_layer is the per-voxel view of mark_face_layers.
+TEST(FaceLayers, InFaceLayerIsWhatMarkFaceLayersSets) {
+  const GridGeometry g(Vec3d::Zero(), Vec3d(0.7, 0.5, 0.4), 0.1);
+  for (AccessFace f : kAllFaces) {
+    BitGrid layers(g);
+    mark_face_layers(std::vector<AccessFace>{f}, layers);
+    for (int z = 0; z < g.nz(); ++z)
+      for (int y = 0; y < g.ny(); ++y)
+        for (int x = 0; x < g.nx(); ++x)
+          ASSERT_EQ(in_face_layer(g, f, Vec3i(x, y, z)), layers.test(x, y, z)) << to_string(f) << " " << x << y << z;
+  }
+}
+
 // A spiral corridor forces paths that turn back in every direction (many sweeps).
 TEST(AccessibleSpace, MatchesReferenceOnMazes) {
   std::mt19937_64 rng(7);
