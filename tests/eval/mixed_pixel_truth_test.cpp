@@ -36,10 +36,8 @@ void count_frame(const sim::Simulator& sim, int sensor, const DepthFrame& f, con
   const SensorConfig& s = sim.world().workcell().sensors[size_t(sensor)];
   const sim::CameraRays rays(s);
   const sim::Scene& scene = sim.world().scene();
-  Image<float> filtered;
-  Image<uint8_t> removed;
-  filtered = Image<float>(f.depth_m.width(), f.depth_m.height());
-  removed = Image<uint8_t>(f.depth_m.width(), f.depth_m.height());
+  Image<float> filtered(f.depth_m.width(), f.depth_m.height());
+  Image<uint8_t> removed(f.depth_m.width(), f.depth_m.height());
   filter_mixed_pixels(s, MixedPixelFilterParams{}, f.depth_m, filtered, &removed);
   for (int v = 0; v < s.height_px; ++v)
     for (int u = 0; u < s.width_px; ++u) {
