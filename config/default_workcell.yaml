@@ -57,6 +57,10 @@ background:
 
 access_faces: [x_min, x_max, y_min, y_max]
 
+# Plausibility bounds (a value outside is refused as a typo): images at most 16384 px a side,
+# focal lengths giving a 1-179 degree field of view, principal point within one image size of
+# the image, frame_rate_hz 0.1-1000, phase_s and exposure_s within one frame period,
+# range_m.max at most 100 m, every coordinate within 1000 m of the origin.
 sensors:
   - id: range_ne
     modality: range

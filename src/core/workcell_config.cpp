@@ -2,8 +2,10 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <numbers>
 #include <set>
 #include <sstream>
 
@@ -139,6 +141,27 @@ void read_background(YamlValue v, BackgroundConfig& b) {
   m.finish();
 }
 
+// Plausibility bounds: anything outside is a typo or a units mistake, and some of it would
+// overflow the projection maths or the per-pixel buffers.
+constexpr int kMaxImageSide_px = 16384;
+constexpr double kMaxSensorRange_m = 100.0;
+
+// A focal length (pixels) that gives a field of view between 1 and 179 degrees.
+double focal_length(const YamlValue& v, int side_px) {
+  const double lo = 0.5 * side_px / std::tan(0.5 * 179.0 * std::numbers::pi / 180.0);
+  const double hi = 0.5 * side_px / std::tan(0.5 * 1.0 * std::numbers::pi / 180.0);
+  const double f = v.positive();
+  if (f < lo || f > hi)
+    v.fail(fmt::format("expected a focal length in [{:.4g}, {:.4g}] px (a field of view of 1 to 179 degrees "
+                       "across {} px), got {}", lo, hi, side_px, v.describe()));
+  return f;
+}
+
+// The principal point lies on the image or near it.
+double principal_point(const YamlValue& v, int side_px) {
+  return v.number_in(-double(side_px), 2.0 * double(side_px));
+}
+
 SensorConfig read_sensor(YamlValue v) {
   MapReader m(v);
   SensorConfig s;
@@ -146,16 +169,16 @@ SensorConfig read_sensor(YamlValue v) {
   s.modality = m.required("modality").one_of({"range", "stereo"}) == "range" ? Modality::range : Modality::stereo;
   {
     MapReader r(m.required("resolution"));
-    s.width_px = r.required("width_px").integer_at_least(1);
-    s.height_px = r.required("height_px").integer_at_least(1);
+    s.width_px = r.required("width_px").integer_in(1, kMaxImageSide_px);
+    s.height_px = r.required("height_px").integer_in(1, kMaxImageSide_px);
     r.finish();
   }
   {
     MapReader in(m.required("intrinsics"));
-    s.intrinsics.fx = in.required("fx").positive();
-    s.intrinsics.fy = in.required("fy").positive();
-    s.intrinsics.cx = in.required("cx").number();
-    s.intrinsics.cy = in.required("cy").number();
+    s.intrinsics.fx = focal_length(in.required("fx"), s.width_px);
+    s.intrinsics.fy = focal_length(in.required("fy"), s.height_px);
+    s.intrinsics.cx = principal_point(in.required("cx"), s.width_px);
+    s.intrinsics.cy = principal_point(in.required("cy"), s.height_px);
     if (auto d = in.optional("distortion")) {
       const auto k = d->numbers(5);
       std::copy(k.begin(), k.end(), s.intrinsics.distortion.begin());
@@ -163,14 +186,17 @@ SensorConfig read_sensor(YamlValue v) {
     in.finish();
   }
   s.T_world_sensor = m.required("T_world_sensor").pose();
-  if (auto x = m.optional("frame_rate_hz")) s.frame_rate_hz = x->positive();
-  if (auto x = m.optional("phase_s")) s.phase_s = x->non_negative();
+  if (auto x = m.optional("frame_rate_hz")) s.frame_rate_hz = x->number_in(0.1, 1000.0);
+  const double period_s = 1.0 / s.frame_rate_hz;
+  // A phase is an offset within the frame period, an exposure fits in one period: larger
+  // values are typos (a sensor whose first frame comes in a year never delivers one).
+  if (auto x = m.optional("phase_s")) s.phase_s = x->number_in(0.0, period_s);
   if (auto rm = m.optional("range_m")) {
     MapReader r(*rm);
     auto lo = r.required("min");
     s.min_range_m = lo.non_negative();
     auto hi = r.required("max");
-    s.max_range_m = hi.positive();
+    s.max_range_m = hi.number_in(1e-3, kMaxSensorRange_m);
     r.finish();
     if (s.max_range_m <= s.min_range_m)
       hi.fail(fmt::format("expected a number > range_m.min ({}), got {}", s.min_range_m, s.max_range_m));
@@ -183,7 +209,7 @@ SensorConfig read_sensor(YamlValue v) {
     MapReader r(*range);
     if (auto x = r.optional("noise_sigma_at_1m_m")) s.range.noise_sigma_at_1m_m = x->positive();
     if (auto x = r.optional("noise_growth_per_m")) s.range.noise_growth_per_m = x->non_negative();
-    if (auto x = r.optional("exposure_s")) s.range.exposure_s = x->positive();
+    if (auto x = r.optional("exposure_s")) s.range.exposure_s = x->number_in(1e-6, period_s);
     if (auto x = r.optional("min_ir_return")) s.range.min_ir_return = x->number_in(0.0, 1.0);
     r.finish();
   }
@@ -191,7 +217,7 @@ SensorConfig read_sensor(YamlValue v) {
     MapReader r(*stereo);
     if (auto x = r.optional("baseline_m")) s.stereo.baseline_m = x->positive();
     if (auto x = r.optional("disparity_sigma_px")) s.stereo.disparity_sigma_px = x->positive();
-    if (auto x = r.optional("exposure_s")) s.stereo.exposure_s = x->positive();
+    if (auto x = r.optional("exposure_s")) s.stereo.exposure_s = x->number_in(1e-6, period_s);
     if (auto x = r.optional("min_texture")) s.stereo.min_texture = x->number_in(0.0, 1.0);
     if (auto x = r.optional("projector_range_m")) s.stereo.projector_range_m = x->non_negative();
     r.finish();
@@ -282,9 +308,9 @@ WorkcellConfig load_workcell_text(std::string_view yaml_text, std::string_view s
   {
     auto bounds = m.required("bounds_m");
     MapReader b(bounds);
-    c.bounds_min_m = b.required("min").vec3();
+    c.bounds_min_m = b.required("min").position();
     auto hi = b.required("max");
-    c.bounds_max_m = hi.vec3();
+    c.bounds_max_m = hi.position();
     b.finish();
     for (int a = 0; a < 3; ++a)
       if (!(c.bounds_max_m[a] > c.bounds_min_m[a]))

@@ -53,7 +53,7 @@ void YamlValue::fail_expected(std::string_view expected) const {
 std::string YamlValue::describe() const {
   if (!node_.IsDefined() || node_.IsNull()) return "nothing";
   if (node_.IsMap()) return "a map";
-  if (node_.IsSequence()) return "a list";
+  if (node_.IsSequence()) return node_.size() == 1 ? "a list of 1 item" : fmt::format("a list of {} items", node_.size());
   const std::string s = node_.Scalar();
   return s.empty() ? "an empty string" : s;
 }
@@ -99,6 +99,13 @@ int YamlValue::integer_at_least(int lo) const {
   if (!node_.IsScalar() || !parse_double(node_.Scalar(), v) || v != std::floor(v) || v < lo ||
       v > 2e9)
     fail_expected(fmt::format("an integer >= {}", lo));
+  return int(v);
+}
+
+int YamlValue::integer_in(int lo, int hi) const {
+  double v = 0;
+  if (!node_.IsScalar() || !parse_double(node_.Scalar(), v) || v != std::floor(v) || v < lo || v > hi)
+    fail_expected(fmt::format("an integer in [{}, {}]", lo, hi));
   return int(v);
 }
 
@@ -151,6 +158,13 @@ Vec3d YamlValue::vec3() const {
   return {v[0], v[1], v[2]};
 }
 
+Vec3d YamlValue::position() const {
+  const Vec3d p = vec3();
+  if (p.cwiseAbs().maxCoeff() > kMaxCoordinate_m)
+    fail(fmt::format("expected three coordinates within +-{} m, got [{}, {}, {}]", kMaxCoordinate_m, p.x(), p.y(), p.z()));
+  return p;
+}
+
 std::filesystem::path YamlValue::path_value(const std::filesystem::path& base_dir) const {
   std::string s = string();
   const std::string token = "${shared}";
@@ -174,14 +188,16 @@ Pose3d YamlValue::pose() const {
     }
     if (!is_rigid_transform(M, 1e-4))
       mat->fail("expected a rigid transform (orthonormal rotation, det +1, last row 0 0 0 1), got a matrix that is not");
+    if (M.block<3, 1>(0, 3).cwiseAbs().maxCoeff() > kMaxCoordinate_m)
+      mat->fail(fmt::format("expected a translation within +-{} m", kMaxCoordinate_m));
     T.matrix() = M;
     // Re-orthonormalise the tolerated rounding so downstream math sees an exact rotation.
     Eigen::JacobiSVD<Mat3d> svd(T.linear(), Eigen::ComputeFullU | Eigen::ComputeFullV);
     T.linear() = svd.matrixU() * svd.matrixV().transpose();
   } else if (auto pos = m.optional("position_m")) {
-    const Vec3d eye = pos->vec3();
+    const Vec3d eye = pos->position();
     auto target = m.required("look_at_m");
-    const Vec3d at = target.vec3();
+    const Vec3d at = target.position();
     Vec3d up = Vec3d::UnitZ();
     if (auto u = m.optional("up")) up = u->vec3();
     try {
@@ -191,7 +207,7 @@ Pose3d YamlValue::pose() const {
     }
   } else {
     auto t = m.required("translation_m");
-    T.translation() = t.vec3();
+    T.translation() = t.position();
     if (auto rpy = m.optional("rpy_rad")) {
       T.linear() = rotation_from_rpy(rpy->vec3());
     } else if (auto q = m.optional("quaternion_wxyz")) {

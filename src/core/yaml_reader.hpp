@@ -17,6 +17,10 @@
 
 namespace cellguard {
 
+// Positions in configs (poses, bounds, objects) must lie within this distance of the
+// origin; anything farther is a units or typing mistake (and would overflow grid maths).
+inline constexpr double kMaxCoordinate_m = 1000.0;
+
 class YamlValue {
  public:
   YamlValue(YAML::Node node, std::shared_ptr<const std::string> file, std::string path);
@@ -32,7 +36,7 @@ class YamlValue {
   [[noreturn]] void fail(std::string_view message) const;
   // "file: path: expected <expected>, got <what this value is>"
   [[noreturn]] void fail_expected(std::string_view expected) const;
-  std::string describe() const;  // the scalar's text, "a map", "a list", "nothing"
+  std::string describe() const;  // the scalar's text, "a map", "a list of N items", "nothing"
 
   double number() const;                           // any finite number
   double positive() const;                         // > 0
@@ -40,12 +44,15 @@ class YamlValue {
   double number_in(double lo, double hi) const;    // lo <= x <= hi
   int integer() const;
   int integer_at_least(int lo) const;
+  int integer_in(int lo, int hi) const;            // lo <= x <= hi
   bool boolean() const;
   std::string string() const;                      // a non-empty scalar
   std::string one_of(const std::vector<std::string>& choices) const;
   std::vector<double> numbers() const;             // a list of numbers
   std::vector<double> numbers(size_t n) const;     // exactly n numbers
   Vec3d vec3() const;
+  // Three coordinates, each within +-kMaxCoordinate_m: a place in a workcell, not a typo.
+  Vec3d position() const;
   std::vector<YamlValue> items() const;            // elements of a list: path[i]
   // A file path; relative ones resolve against base_dir; "${shared}" expands to shared_dir().
   std::filesystem::path path_value(const std::filesystem::path& base_dir) const;

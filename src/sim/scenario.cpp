@@ -28,8 +28,11 @@ namespace {
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 
+// A floor position (people's paths and facing targets), within the same bound as poses.
 Vec2d vec2(const YamlValue& v) {
   const auto n = v.numbers(2);
+  if (std::max(std::abs(n[0]), std::abs(n[1])) > kMaxCoordinate_m)
+    v.fail(fmt::format("expected two coordinates within +-{} m, got [{}, {}]", kMaxCoordinate_m, n[0], n[1]));
   return {n[0], n[1]};
 }
 
@@ -122,7 +125,7 @@ SceneObject read_object(const YamlValue& v, const MaterialLibrary& lib, const st
   if (at && pose) pose->fail("give either at_m (with yaw_deg) or pose, not both");
   if (pose) o.T_world_object = pose->pose();
   if (at) {
-    o.T_world_object.translation() = at->vec3();
+    o.T_world_object.translation() = at->position();
     if (auto y = m.optional("yaw_deg"))
       o.T_world_object.linear() = Eigen::AngleAxisd(y->number() * kDeg, Vec3d::UnitZ()).toRotationMatrix();
   }
@@ -131,7 +134,7 @@ SceneObject read_object(const YamlValue& v, const MaterialLibrary& lib, const st
     MapReader t(*tr);
     Track track;
     auto path = t.required("path_m");
-    for (const auto& p : path.items()) track.path_m.push_back(p.vec3());
+    for (const auto& p : path.items()) track.path_m.push_back(p.position());
     if (track.path_m.size() < 2) path.fail_expected("at least two points");
     if (auto x = t.optional("speed_m_s")) track.speed_m_s = x->positive();
     if (auto x = t.optional("start_s")) track.start_s = x->number();

@@ -119,7 +119,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"bad_quaternion", replace(kMinimal, "rpy_rad: [3.14159, 0, 0]", "quaternion_wxyz: [1, 1, 0, 0]"),
                 "workcell.yaml: sensors[0].T_world_sensor.quaternion_wxyz: expected a unit quaternion, got norm 1.41421"},
         BadCase{"short_vector", replace(kMinimal, "translation_m: [0, 0, 2]", "translation_m: [0, 2]"),
-                "workcell.yaml: sensors[0].T_world_sensor.translation_m: expected a list of 3 numbers, got a list"},
+                "workcell.yaml: sensors[0].T_world_sensor.translation_m: expected a list of 3 numbers, got a list of 2 items"},
         BadCase{"duplicate_sensor_id",
                 std::string(kMinimal) +
                     "  - id: cam\n    modality: stereo\n    resolution: {width_px: 10, height_px: 10}\n"
@@ -139,11 +139,29 @@ INSTANTIATE_TEST_SUITE_P(
         BadCase{"stereo_params_on_range", replace(kMinimal, "    T_world_sensor", "    stereo: {baseline_m: 0.2}\n    T_world_sensor"),
                 "workcell.yaml: sensors[0].stereo: stereo parameters given for a range sensor"},
         BadCase{"no_sensors", replace(kMinimal, kMinimal + std::string(kMinimal).find("sensors:"), "sensors: []\n"),
-                "workcell.yaml: sensors: expected at least one sensor, got a list"},
+                "workcell.yaml: sensors: expected at least one sensor, got a list of 0 items"},
         BadCase{"bad_access_face", std::string(kMinimal) + "access_faces: [x_min, floor]\n",
                 "workcell.yaml: access_faces[1]: expected one of 'x_min', 'x_max', 'y_min', 'y_max' or 'z_max', got floor"},
         BadCase{"yaml_syntax", "version: 1\nbounds_m: {min: [0, 0\n",
                 "workcell.yaml:3:1: YAML syntax error: end of sequence flow not found"},
+        // Plausibility bounds (session 7's fuzzing: each of these crashed or threw an internal error)
+        BadCase{"huge_image", replace(kMinimal, "width_px: 176", "width_px: 123456789"),
+                "workcell.yaml: sensors[0].resolution.width_px: expected an integer in [1, 16384], got 123456789"},
+        BadCase{"focal_length_out_of_range", replace(kMinimal, "fx: 220", "fx: 1e308"),
+                "workcell.yaml: sensors[0].intrinsics.fx: expected a focal length in [0.768, 1.008e+04] px (a field "
+                "of view of 1 to 179 degrees across 176 px), got 1e308"},
+        BadCase{"principal_point_far_off", replace(kMinimal, "cx: 87.5", "cx: 1000"),
+                "workcell.yaml: sensors[0].intrinsics.cx: expected a number in [-176, 352], got 1000"},
+        BadCase{"phase_beyond_period", replace(kMinimal, "    T_world_sensor", "    phase_s: 5\n    T_world_sensor"),
+                "workcell.yaml: sensors[0].phase_s: expected a number in [0, 0.03333333333333333], got 5"},
+        BadCase{"exposure_beyond_period",
+                replace(kMinimal, "    T_world_sensor", "    frame_rate_hz: 10\n    range: {exposure_s: 0.2}\n    T_world_sensor"),
+                "workcell.yaml: sensors[0].range.exposure_s: expected a number in [1e-06, 0.1], got 0.2"},
+        BadCase{"range_beyond_100m", replace(kMinimal, "    T_world_sensor", "    range_m: {min: 0.1, max: 1e9}\n    T_world_sensor"),
+                "workcell.yaml: sensors[0].range_m.max: expected a number in [0.001, 100], got 1e9"},
+        BadCase{"position_far_away", replace(kMinimal, "translation_m: [0, 0, 2]", "translation_m: [0, 0, 2e6]"),
+                "workcell.yaml: sensors[0].T_world_sensor.translation_m: expected three coordinates within +-1000 m, "
+                "got [0, 0, 2000000]"},
         BadCase{"bad_bool", std::string(kMinimal) + "fusion: {mixed_pixel_filter: yes please}\n",
                 "workcell.yaml: fusion.mixed_pixel_filter: expected true or false, got yes please"}),
     [](const ::testing::TestParamInfo<BadCase>& info) { return std::string(info.param.name); });
