@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -235,6 +236,8 @@ void Scene::finalize() {
     attach(p.curves, {Entry::person_curves, int(i), 0});
   }
   finalized_ = true;
+  static std::atomic<uint64_t> next_static_id{1};
+  static_id_ = next_static_id.fetch_add(1);
   commit();
   if (!error_.empty()) throw std::runtime_error(error_);
 }

@@ -89,6 +89,10 @@ class Scene {
   // box of dynamic_bounds() (enlarged by a millimetre against single-precision rounding).
   bool may_meet_dynamic(const Vec3d& org, const Vec3d& dir_world, double tnear_m, double tfar_m) const;
 
+  // Unique per finalized scene (0 before finalize): the static geometry never changes after
+  // finalize, so (static_id, sensor pose) keys the cameras' caches of static traces.
+  uint64_t static_id() const { return static_id_; }
+
   int rigid_count() const { return int(rigids_.size()); }
   int person_count() const { return int(people_.size()); }
   // Last Embree error message, empty if none.
@@ -129,6 +133,7 @@ class Scene {
   std::vector<Entry> entries_;              // by geometry id in top_
   std::vector<Aabb> dynamic_bounds_;
   bool finalized_ = false;
+  uint64_t static_id_ = 0;
   std::string error_;
 };
 

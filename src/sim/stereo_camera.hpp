@@ -32,9 +32,21 @@ class StereoCamera {
     std::vector<float> period_px;   // > 0: repeated pattern, its period in disparity pixels
     std::vector<uint8_t> seen_by_both;
     std::vector<double> sum, sum2;  // integral images
+    // Fast path: what the static scene alone gives each pixel's ray (its hit, shading and
+    // static visibility from the second camera). The static scene and the pixel rays do not
+    // change, so this is traced once per (camera, scene, sensor pose) and reused.
+    struct StaticPixel {
+      Vec3d p_world = Vec3d::Zero();  // the static hit
+      float distance_m = 0, gray = 0, z = 0, period = 0;
+      uint8_t hit = 0, both = 0;      // both: in the second image and not hidden by static geometry
+    };
+    std::vector<StaticPixel> static_pixels;
+    uint64_t static_camera = 0, static_scene = 0;
+    Eigen::Matrix4d static_pose = Eigen::Matrix4d::Zero();
   };
-  // Fast path: each ray meets the static scene and, only where a dynamic body may lie on it
-  // (Scene::dynamic_bounds seen from either camera), the dynamic bodies; the same frames as
+  // Fast path: each ray's static hit comes from the cache in `scratch` (traced on the first
+  // frame of a pose); only where a dynamic body may lie on the ray (Scene::dynamic_bounds
+  // seen from either camera) are the dynamic bodies traced. The same frames as
   // render_reference, bit for bit.
   void render(const Scene& scene, const Pose3d& T_world_sensor, uint64_t stream, Scratch& scratch,
               DepthFrame& out) const;
@@ -50,6 +62,20 @@ class StereoCamera {
   // Both renderers; trace(org, dir, tnear, tfar, time, d_sensor, hit) finds the first hit of
   // the reference camera's ray, shadowed(org, dir, tnear, tfar, time, d_sensor) asks whether
   // the second camera's ray is blocked (d_sensor: the ray's direction in its camera's frame).
+  // A hit's grayscale (material pattern, shading, projector), true z, stripe period and where
+  // the second camera would see it.
+  struct Shaded {
+    float gray = 0, z = 0, period = 0;
+    bool in_view = true;            // inside the second image (always with stereo_occlusion off)
+    Vec3d p_right = Vec3d::Zero();  // the point in the second camera's frame
+    Vec3d to_dir = Vec3d::Zero();   // unit direction from the second camera to the point
+    double shadow_tfar = 0;         // where its shadow ray ends
+  };
+  Shaded shade(const Hit& hit, const Vec3d& dir, const Vec3d& d_cam, int u, int v, const Mat3d& R,
+               const Vec3d& org_right) const;
+  void prepare_scratch(Scratch& s, DepthFrame& out) const;
+  // Integral images and pass 2 (matching), shared by both renderers.
+  void match(uint64_t stream, Scratch& s, DepthFrame& out) const;
   template <class Trace, class Shadowed>
   void render_with(const Trace& trace, const Shadowed& shadowed, const Pose3d& T_world_sensor, uint64_t stream,
                    Scratch& scratch, DepthFrame& out) const;
@@ -58,6 +84,7 @@ class StereoCamera {
   Artifacts artifacts_;
   const MaterialLibrary* materials_;
   CameraRays rays_;
+  uint64_t id_;  // unique per camera object (keys Scratch::static_pixels)
 };
 
 }  // namespace cellguard::sim
