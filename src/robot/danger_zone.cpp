@@ -403,6 +403,10 @@ void sweep_link(const RobotModel& model, RobotData& d, int link, int dst_slot) {
       const int w0 = box[0] >> 6, w1 = box[3] >> 6;
       std::array<int, kMaxColumn> lz;  // layers with a pending cell in word w of row y
       std::array<uint64_t, kMaxColumn> lw;
+      std::array<int, kMaxColumn> gz;  // the layer list of the columns in the plane
+      int gk = 0;
+      uint64_t* const plane = d.column_plane.data();
+      SampleMarker::PlaneBox pb = SampleMarker::empty_plane_box();
       for (int y = box[1]; y <= box[4]; ++y)
         for (int w = w0; w <= w1; ++w) {
           uint64_t any = 0;
@@ -424,10 +428,23 @@ void sweep_link(const RobotModel& model, RobotData& d, int link, int dst_slot) {
             double cs, ss;
             ArcAngles a;
             step_trig(n, cs, ss, a);
-            if (a.c) mk.mark_rotation_column(f, a, zs.data(), k);
-            else mk.mark_rotation_column(f, cos_d0, sin_d0, cs, ss, n, zs.data(), k);
+            if (!a.c) {
+              mk.mark_rotation_column(f, cos_d0, sin_d0, cs, ss, n, zs.data(), k);
+            } else if (k == 1) {
+              mk.mark_rotation_column(f, a, zs.data(), k);
+            } else {
+              // Several layers: through the plane, one flush per run of columns with the
+              // same layer list.
+              if (k != gk || !std::equal(zs.begin(), zs.begin() + k, gz.begin())) {
+                mk.flush_plane(plane, pb, gz.data(), gk);
+                std::copy(zs.begin(), zs.begin() + k, gz.begin());
+                gk = k;
+              }
+              mk.mark_plane(f, a, k, plane, pb);
+            }
           }
         }
+      mk.flush_plane(plane, pb, gz.data(), gk);
       clear_box(d.tmp, box);
     }
     d.sweep_boundary_cells += boundary;

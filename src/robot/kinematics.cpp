@@ -84,6 +84,7 @@ RobotData::RobotData(const RobotModel& model)
   arc_angles_offset.assign(sample_T.size(), -1);
   arc_angles_c.assign(table, 0.f);
   arc_angles_s.assign(table, 0.f);
+  column_plane.assign(size_t(hits.words_per_row()) * size_t(model_geometry.ny()), 0);
 }
 
 void forward_kinematics(const RobotModel& model, std::span<const double> q, RobotData& data) {

@@ -45,6 +45,7 @@ struct RobotData {
   std::vector<int64_t> arc_angles_offset;            // fast sweep, per n: its angle table in arc_angles_*, -1: none
   std::vector<float> arc_angles_c, arc_angles_s;     // fast sweep: this stage's angle tables (float cos, sin)
   size_t arc_angles_used = 0;                        // entries of arc_angles_* in use this stage
+  std::vector<uint64_t> column_plane;                // fast sweep: one model-grid layer, zero between uses
   uint64_t arc_step_stage = 0;
   int64_t sweep_outside = 0;                  // samples that fell outside the grid (a bug if > 0)
   int64_t sweep_samples = 0;                  // fast sweep, last zone: samples taken (per cell, also in a column)

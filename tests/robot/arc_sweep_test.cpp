@@ -160,6 +160,58 @@ TEST(ArcSweep, AngleTableKernelsMatchRecurrenceKernels) {
   EXPECT_GT(outside, 0);  // the edge path ran
 }
 
+// The plane route of the column kernel (each column's xy cells set once in a plane, the
+// plane ORed into every listed layer, columns with the same list sharing one flush) sets
+// exactly the cells of the table column kernel run on each column, with the same box and
+// counts; some columns lie near the grid's edge, so that samples fall outside.
+TEST(ArcSweep, PlaneColumnKernelMatchesColumnKernel) {
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const GridGeometry g = test_geometry();
+  const Vec3d o = g.origin_m() + Vec3d::Constant(0.5 * kCell);
+  std::vector<uint64_t> plane(size_t(BitGrid(g).words_per_row()) * size_t(g.ny()), 0);
+  int64_t cells = 0, outside = 0;
+  std::vector<float> tc, ts;
+  for (int trial = 0; trial < 200; ++trial) {
+    SweepMotion m = random_motion(rng, false);
+    m.step_m = 0.25 * kCell;
+    m.u = Vec3d(0.0, 0.0, trial % 2 ? 1.0 : -1.0);
+    BitGrid via_plane(g), per_column(g);
+    SampleMarker mp(via_plane), mc(per_column);
+    if (trial % 3 == 0) mp.mark(40.5, 41.5, 42.5), mc.mark(40.5, 41.5, 42.5);  // earlier marks
+    SampleMarker::PlaneBox pb = SampleMarker::empty_plane_box();
+    std::vector<int> zs;
+    const int groups = 1 + int(rng() % 3);
+    for (int gi = 0; gi < groups; ++gi) {
+      zs.clear();
+      const int layers = 1 + int(rng() % 6);
+      for (int k = 0; k < layers; ++k) zs.push_back(3 + 12 * k + int(rng() % 10));
+      const int columns = 1 + int(rng() % 5);
+      for (int ci = 0; ci < columns; ++ci) {
+        const bool edge = rng() % 5 == 0;
+        const int x = edge ? int(rng() % 6) : 20 + int(rng() % 40), y = edge ? g.ny() - 1 - int(rng() % 6) : 20 + int(rng() % 40);
+        const ArcFrame f = arc_frame(m, g, o + kCell * Vec3d(x, y, zs[0]));
+        const int n = arc_steps(m, f, m.width);
+        const double st = n ? m.width / n : 0.0;
+        tc.assign(size_t(arc_angles_size(n)), 0.f), ts.assign(tc.size(), 0.f);
+        fill_arc_angles(std::cos(m.d0), std::sin(m.d0), std::cos(st), std::sin(st), n, tc.data(), ts.data());
+        const ArcAngles a{tc.data(), ts.data(), n};
+        mp.mark_plane(f, a, int(zs.size()), plane.data(), pb);
+        mc.mark_rotation_column(f, a, zs.data(), int(zs.size()));
+      }
+      mp.flush_plane(plane.data(), pb, zs.data(), int(zs.size()));
+    }
+    EXPECT_TRUE(std::all_of(plane.begin(), plane.end(), [](uint64_t w) { return w == 0; })) << trial;
+    EXPECT_TRUE(via_plane == per_column) << trial;
+    EXPECT_EQ(mp.box(), mc.box()) << trial;
+    EXPECT_EQ(mp.samples(), mc.samples()) << trial;
+    EXPECT_EQ(mp.outside(), mc.outside()) << trial;
+    cells += per_column.count(), outside += mc.outside();
+  }
+  EXPECT_GT(cells, 10000);
+  EXPECT_GT(outside, 0);  // the edge path ran
+}
+
 // The shortcut level from the double's bits equals the frexp form it replaces.
 TEST(ArcSweep, ShortcutLevelMatchesFrexp) {
   std::mt19937 rng(29);

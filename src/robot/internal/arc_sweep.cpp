@@ -2,11 +2,14 @@
 
 #include <cmath>
 
+#include <immintrin.h>
+
 namespace cellguard::robot_internal {
 
 SampleMarker::SampleMarker(BitGrid& grid)
     : words_(grid.words()), wpr_(grid.words_per_row()), ny_i_(grid.geometry().ny()),
-      nx_(grid.geometry().nx()), ny_(grid.geometry().ny()), nz_(grid.geometry().nz()) {}
+      nx_(grid.geometry().nx()), ny_(grid.geometry().ny()), nz_(grid.geometry().nz()),
+      bytes_ok_(grid.word_count() < (int64_t(1) << 28)) {}
 
 void sample_arc(const SweepMotion& m, const ArcFrame& f, double cos_lo, double sin_lo, double cos_step,
                 double sin_step, double lo, double step, int n, SampleMarker& out) {
@@ -166,6 +169,19 @@ inline v4f load4(const float* p) {
   __builtin_memcpy(&v, p, sizeof v);
   return v;
 }
+// Sets the four cells of a group through bytes: cell x of row word w is bit x & 7 of byte
+// 8 w + ((x & 63) >> 3) (little endian), so with bidx = 8 (row offset in words) + (x >> 3)
+// the byte index and the bit come from vector lanes and each cell costs two extracts and
+// one byte OR (instead of scalar index arithmetic, a shift and a word OR): the same bits.
+inline void set_bits4(uint8_t* bytes, v4i bidx, v4i x) {
+  const __m128i table = _mm_setr_epi8(1, 2, 4, 8, 16, 32, 64, -128, 1, 2, 4, 8, 16, 32, 64, -128);
+  const __m128i b = _mm_shuffle_epi8(table, __m128i(x & splat(7)));  // low byte of each lane: 1 << (x & 7)
+  const __m128i i = __m128i(bidx);
+  bytes[uint32_t(_mm_cvtsi128_si32(i))] |= uint8_t(_mm_cvtsi128_si32(b));
+  bytes[uint32_t(_mm_extract_epi32(i, 1))] |= uint8_t(_mm_extract_epi8(b, 4));
+  bytes[uint32_t(_mm_extract_epi32(i, 2))] |= uint8_t(_mm_extract_epi8(b, 8));
+  bytes[uint32_t(_mm_extract_epi32(i, 3))] |= uint8_t(_mm_extract_epi8(b, 12));
+}
 }  // namespace
 
 // Lane k of group i is sample i + k; each coordinate is (F0 + c E1) + s E2 in float, the
@@ -178,7 +194,9 @@ void SampleMarker::mark_rotation(const ArcFrame& f, const ArcAngles& a) {
   v4i lx = splat(state_.lo[0]), ly = splat(state_.lo[1]), lz = splat(state_.lo[2]);
   v4i hx = splat(state_.hi[0]), hy = splat(state_.hi[1]), hz = splat(state_.hi[2]);
   uint64_t* const words = words_;
+  uint8_t* const bytes = reinterpret_cast<uint8_t*>(words_);
   const int64_t wpr = wpr_, nyw = int64_t(ny_i_) * wpr_;
+  const v4i wpr8 = splat(int(8 * wpr)), nyw8 = splat(int(8 * nyw));
   int64_t outside = 0;
   const int n = a.n;
   const bool fast = circle_inside(f, nx_, ny_, nz_, 3);
@@ -189,7 +207,9 @@ void SampleMarker::mark_rotation(const ArcFrame& f, const ArcAngles& a) {
       const v4f X = (F0x + c * E1x) + s * E2x, Y = (F0y + c * E1y) + s * E2y, Z = (F0z + c * E1z) + s * E2z;
       const v4i x = __builtin_convertvector(X, v4i), y = __builtin_convertvector(Y, v4i),
                 z = __builtin_convertvector(Z, v4i);
-      for (int k = 0; k < 4; ++k) words[int64_t(y[k]) * wpr + int64_t(z[k]) * nyw + (x[k] >> 6)] |= 1ull << (x[k] & 63);
+      if (bytes_ok_) set_bits4(bytes, y * wpr8 + z * nyw8 + (x >> 3), x);
+      else
+        for (int k = 0; k < 4; ++k) words[int64_t(y[k]) * wpr + int64_t(z[k]) * nyw + (x[k] >> 6)] |= 1ull << (x[k] & 63);
       lx = vmin(lx, x), ly = vmin(ly, y), lz = vmin(lz, z);
       hx = vmax(hx, x), hy = vmax(hy, y), hz = vmax(hz, z);
     }
@@ -291,6 +311,77 @@ void SampleMarker::mark_rotation_column(const ArcFrame& f, const ArcAngles& a, c
     state_.lo = {lxs, lys, std::min(state_.lo[2], zs[0])};
     state_.hi = {hxs, hys, std::max(state_.hi[2], zs[nzs - 1])};
   }
+  state_.last_word = -1;
+}
+
+void SampleMarker::mark_plane(const ArcFrame& f, const ArcAngles& a, int nzs, uint64_t* plane, PlaneBox& pb) {
+  if (nzs <= 0) return;
+  const v4f F0x = splat(float(f.F0.x())), F0y = splat(float(f.F0.y()));
+  const v4f E1x = splat(float(f.E1.x())), E1y = splat(float(f.E1.y()));
+  const v4f E2x = splat(float(f.E2.x())), E2y = splat(float(f.E2.y()));
+  const v4f nx = splat(float(nx_)), ny = splat(float(ny_)), zero = splat(0.f);
+  v4i lx = splat(pb[0]), ly = splat(pb[1]), hx = splat(pb[2]), hy = splat(pb[3]);
+  const int64_t wpr = wpr_;
+  uint8_t* const pbytes = reinterpret_cast<uint8_t*>(plane);
+  const v4i wpr8 = splat(int(8 * wpr));
+  int64_t outside = 0;
+  const int n = a.n;
+  const bool fast = circle_inside(f, nx_, ny_, 0, 2);
+  if (fast) {
+    // The whole circle lies inside the grid: no sample needs the bounds test.
+    for (int i = 0; i <= n; i += 4) {
+      const v4f c = load4(a.c + i), s = load4(a.s + i);
+      const v4f X = (F0x + c * E1x) + s * E2x, Y = (F0y + c * E1y) + s * E2y;
+      const v4i x = __builtin_convertvector(X, v4i), y = __builtin_convertvector(Y, v4i);
+      if (bytes_ok_) set_bits4(pbytes, y * wpr8 + (x >> 3), x);
+      else
+        for (int k = 0; k < 4; ++k) plane[int64_t(y[k]) * wpr + (x[k] >> 6)] |= 1ull << (x[k] & 63);
+      lx = vmin(lx, x), ly = vmin(ly, y), hx = vmax(hx, x), hy = vmax(hy, y);
+    }
+  }
+  for (int i = fast ? n + 1 : 0; i <= n; i += 4) {
+    const v4f c = load4(a.c + i), s = load4(a.s + i);
+    const v4f X = (F0x + c * E1x) + s * E2x, Y = (F0y + c * E1y) + s * E2y;
+    const v4i in = (X >= zero) & (X < nx) & (Y >= zero) & (Y < ny);
+    const v4i x = __builtin_convertvector(X, v4i), y = __builtin_convertvector(Y, v4i);
+    for (int k = 0; k < 4; ++k) {
+      if (!in[k]) {
+        outside += i + k <= n ? nzs : 0;  // cannot happen (tests check)
+        continue;
+      }
+      plane[int64_t(y[k]) * wpr + (x[k] >> 6)] |= 1ull << (x[k] & 63);
+      const v4i xk = splat(x[k]), yk = splat(y[k]);
+      lx = vmin(lx, xk), ly = vmin(ly, yk), hx = vmax(hx, xk), hy = vmax(hy, yk);
+    }
+  }
+  state_.samples += int64_t(n + 1) * nzs;
+  state_.outside += outside;
+  pb = {hmin(lx), hmin(ly), hmax(hx), hmax(hy)};
+}
+
+void SampleMarker::flush_plane(uint64_t* plane, PlaneBox& pb, const int* zs, int nzs) {
+  if (nzs <= 0) return;
+  if (pb[2] >= pb[0]) {
+    const int64_t wpr = wpr_, nyw = int64_t(ny_i_) * wpr_;
+    const int w0 = pb[0] >> 6, w1 = pb[2] >> 6;
+    uint64_t* const words = words_;
+    for (int y = pb[1]; y <= pb[3]; ++y)
+      for (int w = w0; w <= w1; ++w) {
+        const int64_t i = int64_t(y) * wpr + w;
+        const uint64_t v = plane[i];
+        if (!v) continue;
+        plane[i] = 0;
+        for (int k = 0; k < nzs; ++k) words[int64_t(zs[k]) * nyw + i] |= v;
+      }
+    state_.lo[0] = std::min(state_.lo[0], pb[0]), state_.lo[1] = std::min(state_.lo[1], pb[1]);
+    state_.hi[0] = std::max(state_.hi[0], pb[2]), state_.hi[1] = std::max(state_.hi[1], pb[3]);
+  }
+  // As mark_rotation_column: the layers join the box once it holds any cell.
+  if (state_.hi[0] >= state_.lo[0]) {
+    state_.lo[2] = std::min(state_.lo[2], zs[0]);
+    state_.hi[2] = std::max(state_.hi[2], zs[nzs - 1]);
+  }
+  pb = empty_plane_box();
   state_.last_word = -1;
 }
 

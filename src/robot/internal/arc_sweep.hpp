@@ -83,6 +83,18 @@ class SampleMarker {
   // the recurrence's loop-carried latency about 1.7x faster per sample.
   void mark_rotation(const ArcFrame& f, const ArcAngles& a);
   void mark_rotation_column(const ArcFrame& f, const ArcAngles& a, const int* zs, int nzs);
+  // The table column kernel through a plane, for columns with several listed layers: each
+  // sample sets its xy cell once in `plane` (a zeroed layer-shaped scratch: ny rows of the
+  // grid's words_per_row words), and flush_plane then ORs the plane's touched words into
+  // every listed layer and zeroes them again. Columns with the same layer list may share
+  // one flush. mark_plane(f, a, nzs, ...) for each column of a list, then flush_plane(..., zs,
+  // nzs) set the same cells, box, sample and outside counts as mark_rotation_column(f, a,
+  // zs, nzs) on each of them (tests compare them). pb: the plane's dirty box x0 y0 x1 y1
+  // (start it with empty_plane_box()).
+  using PlaneBox = std::array<int, 4>;
+  static PlaneBox empty_plane_box() { return {INT32_MAX, INT32_MAX, INT32_MIN, INT32_MIN}; }
+  void mark_plane(const ArcFrame& f, const ArcAngles& a, int nzs, uint64_t* plane, PlaneBox& pb);
+  void flush_plane(uint64_t* plane, PlaneBox& pb, const int* zs, int nzs);
   // Two samples (c[k], s[k]), k = 0, 1, of the revolute path: a shortcut cell's whole
   // sampling (inline: it runs once per such cell). The same lane operations and state
   // updates as mark_rotation with n = 1 on the same angles.
@@ -143,6 +155,7 @@ class SampleMarker {
   int64_t wpr_;
   int ny_i_;
   double nx_, ny_, nz_;
+  bool bytes_ok_;  // byte indices of the grid fit in 31 bits (the table kernels' byte stores)
   State state_;
 };
 
