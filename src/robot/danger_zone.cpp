@@ -249,15 +249,16 @@ void sweep_link(const RobotModel& model, RobotData& d, int link, int dst_slot) {
   // (cached per n for the stage; a.c == nullptr: no table, the kernels' recurrence gives
   // the same angles).
   auto step_trig = [&](int n, double& cs, double& ss, ArcAngles& a) {
-    const double step = n ? m.width / n : 0.0;
     cs = 1.0, ss = 0.0;
     a = ArcAngles{};
     if (m.prismatic) return;
     if (size_t(n) >= d.arc_step.size()) {
+      const double step = n ? m.width / n : 0.0;
       cs = std::cos(step), ss = std::sin(step);
       return;
     }
     if (d.arc_step_stamp[size_t(n)] != stamp) {
+      const double step = n ? m.width / n : 0.0;
       if (n) d.arc_step[size_t(n)] = {std::cos(step), std::sin(step)};
       else d.arc_step[size_t(n)] = {1.0, 0.0};
       d.arc_step_stamp[size_t(n)] = stamp;
@@ -421,8 +422,10 @@ void sweep_link(const RobotModel& model, RobotData& d, int link, int dst_slot) {
             const int x = w * 64 + std::countr_zero(any);
             any &= any - 1;
             int k = 0;
-            for (int i = 0; i < layers; ++i)
-              if ((lw[size_t(i)] >> (x & 63)) & 1u) zs[size_t(k++)] = lz[size_t(i)];
+            for (int i = 0; i < layers; ++i) {  // branch-free: the bits are close to random
+              zs[size_t(k)] = lz[size_t(i)];
+              k += int((lw[size_t(i)] >> (x & 63)) & 1u);
+            }
             const ArcFrame f = arc_frame(m, g, o + c * Vec3d(double(x), double(y), double(zs[0])));
             const int n = arc_steps(m, f, m.width);
             double cs, ss;

@@ -212,6 +212,32 @@ TEST(ArcSweep, PlaneColumnKernelMatchesColumnKernel) {
   EXPECT_GT(outside, 0);  // the edge path ran
 }
 
+// The inline neighbourhood test (one word per row, or two across a word boundary) against
+// a cell-by-cell one, on random grids, at every x of a few rows (the boundary x = 63, 64
+// included) and at the grid's faces (the general path).
+TEST(ArcSweep, EmptyNeighboursMatchCellTests) {
+  std::mt19937 rng(37);
+  const GridGeometry g(Vec3d::Zero(), Vec3d(3.3, 0.3, 0.3), kCell);  // 132 x 12 x 12 cells
+  for (int trial = 0; trial < 20; ++trial) {
+    BitGrid grid(g);
+    for (int z = 0; z < g.nz(); ++z)
+      for (int y = 0; y < g.ny(); ++y)
+        for (int x = 0; x < g.nx(); ++x)
+          if (rng() % 3) grid.set(x, y, z);
+    for (int z = 0; z < g.nz(); ++z)
+      for (int y = 0; y < g.ny(); ++y)
+        for (int x = 0; x < g.nx(); ++x) {
+          uint32_t expect = 0;
+          for (int o = 0; o < 27; ++o) {
+            const int X = x + o % 3 - 1, Y = y + (o / 3) % 3 - 1, Z = z + o / 9 - 1;
+            if (!g.contains(X, Y, Z) || !grid.test(X, Y, Z)) expect |= 1u << o;
+          }
+          ASSERT_EQ(empty_neighbours(grid, x, y, z), expect) << x << " " << y << " " << z;
+          ASSERT_EQ(empty_neighbours_slow(grid, x, y, z), expect) << x << " " << y << " " << z;
+        }
+  }
+}
+
 // The shortcut level from the double's bits equals the frexp form it replaces.
 TEST(ArcSweep, ShortcutLevelMatchesFrexp) {
   std::mt19937 rng(29);

@@ -218,16 +218,25 @@ ShortcutStep make_shortcut_step(const SweepMotion& m, double delta);
 uint32_t empty_neighbours_slow(const BitGrid& grid, int x, int y, int z);
 inline uint32_t empty_neighbours(const BitGrid& grid, int x, int y, int z) {
   const GridGeometry& g = grid.geometry();
-  // Inside the grid with the three bits of each row in one word: nine loads.
-  if (!(x >= 1 && x + 1 < g.nx() && ((x - 1) & 63) <= 61 && y >= 1 && y + 1 < g.ny() && z >= 1 && z + 1 < g.nz()))
+  // Inside the grid: nine loads with the three bits of each row in one word, else nine
+  // pairs of words (x - 1 and x + 1 on both sides of a word boundary).
+  if (!(x >= 1 && x + 1 < g.nx() && y >= 1 && y + 1 < g.ny() && z >= 1 && z + 1 < g.nz()))
     return empty_neighbours_slow(grid, x, y, z);
   const int64_t wpr = grid.words_per_row(), ys = wpr, zs = wpr * g.ny();
   const uint64_t* r = grid.row(y, z) + ((x - 1) >> 6);
   const int sh = (x - 1) & 63;
   uint32_t set = 0;
-  for (int dz = -1; dz <= 1; ++dz)
-    for (int dy = -1; dy <= 1; ++dy)
-      set |= uint32_t((r[dz * zs + dy * ys] >> sh) & 7u) << (3 * ((dy + 1) + 3 * (dz + 1)));
+  if (sh <= 61) {
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        set |= uint32_t((r[dz * zs + dy * ys] >> sh) & 7u) << (3 * ((dy + 1) + 3 * (dz + 1)));
+  } else {
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy) {
+        const uint64_t* w = r + dz * zs + dy * ys;
+        set |= uint32_t(((w[0] >> sh) | (w[1] << (64 - sh))) & 7u) << (3 * ((dy + 1) + 3 * (dz + 1)));
+      }
+  }
   return ~set & ((1u << 27) - 1);
 }
 
@@ -256,7 +265,7 @@ inline int moved_cube_mask(const Vec3d& disp, const Vec3d& half) {
   bool inside = true;
   for (int a = 0; a < 3; ++a) {
     const double lo = 0.5 + disp[a] - half[a], hi = 0.5 + disp[a] + half[a];
-    inside &= lo > -1.0 + kMargin && hi < 2.0 - kMargin;
+    inside &= (lo > -1.0 + kMargin) & (hi < 2.0 - kMargin);  // branch-free
     mask |= int(lo > kMargin) << (2 * a);
     mask |= int(hi < 1.0 - kMargin) << (2 * a + 1);
   }

@@ -166,8 +166,15 @@ bool spread_row(uint64_t* o, const uint64_t* f, int n) {
   assert(n <= kMaxRowWords);
   const int w0 = 0, w1 = n - 1;
   uint64_t before[kMaxRowWords], ro[kMaxRowWords], rf[kMaxRowWords];
+  // Nothing to spread when no free bit is a seed or every free bit is one already.
+  uint64_t seeds = 0, missing = 0;
+  for (int i = 0; i < n; ++i) seeds |= o[w0 + i] & f[w0 + i], missing |= f[w0 + i] & ~o[w0 + i];
+  if (!seeds || !missing) return false;
   for (int i = 0; i < n; ++i) before[i] = o[w0 + i];
   spread_up(o + w0, f + w0, n);
+  missing = 0;
+  for (int i = 0; i < n; ++i) missing |= f[w0 + i] & ~o[w0 + i];
+  if (!missing) return true;  // the upward spread reached every free bit (it changed o: a seed had a free bit above)
   for (int i = 0; i < n; ++i) {
     ro[i] = reverse_bits(o[w1 - i]);
     rf[i] = reverse_bits(f[w1 - i]);
