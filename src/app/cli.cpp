@@ -1,6 +1,8 @@
 #include <spdlog/spdlog.h>
 
+#include <cmath>
 #include <iostream>
+#include <string>
 
 #include "app/commands.hpp"
 #include "core/config_error.hpp"
@@ -10,6 +12,30 @@
 #endif
 
 namespace cellguard::app {
+
+namespace {
+
+CLI::Validator finite_number(bool allow_zero) {
+  const char* what = allow_zero ? "a number >= 0" : "a number > 0";
+  return CLI::Validator(
+      [allow_zero, what](std::string& text) -> std::string {
+        double v = 0;
+        size_t used = 0;
+        try {
+          v = std::stod(text, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        const bool ok = used == text.size() && std::isfinite(v) && (allow_zero ? v >= 0 : v > 0);
+        return ok ? std::string() : std::string("expected ") + what + ", got " + text;
+      },
+      allow_zero ? "NONNEGATIVE" : "POSITIVE");
+}
+
+}  // namespace
+
+CLI::Validator finite_positive() { return finite_number(false); }
+CLI::Validator finite_non_negative() { return finite_number(true); }
 
 int run_cli(int argc, char** argv) {
   CLI::App app{"cellguard: sensor fusion for human safety in industrial robot workcells"};

@@ -41,7 +41,7 @@ void register_eval(CLI::App& app, CommandResult& result) {
   auto sa = std::make_shared<EvalArgs>();
   auto so = std::make_shared<eval::SensorEvalOptions>();
   auto* sensors = add_eval(eval, "sensors", "Missed pixels by sensor, clothing and action (paper Fig. 8)", sa);
-  sensors->add_option("--repetitions", so->repetitions, "frames per case (0: mode default)");
+  sensors->add_option("--repetitions", so->repetitions, "frames per case (0: mode default)")->check(finite_non_negative());
   sensors->callback([&result, sa, so] {
     result.action = [sa, so] {
       so->quick = sa->quick;
@@ -55,10 +55,10 @@ void register_eval(CLI::App& app, CommandResult& result) {
   auto fa = std::make_shared<EvalArgs>();
   auto fo = std::make_shared<eval::FusionEvalOptions>();
   auto* fusion = add_eval(eval, "fusion", "Fused-grid accuracy on a box pulled along a track (paper Fig. 11)", fa);
-  fusion->add_option("--voxel-size", fo->voxel_size_m, "voxel size in metres (0: the workcell's)");
-  fusion->add_option("--static-s", fo->static_s, "seconds per static position (0: mode default)");
-  fusion->add_option("--static-samples", fo->static_samples, "cycles evaluated per static position (0: mode default)");
-  fusion->add_option("--moving-step", fo->moving_step, "evaluate every n-th moving cycle (0: mode default)");
+  fusion->add_option("--voxel-size", fo->voxel_size_m, "voxel size in metres (0: the workcell's)")->check(finite_non_negative());
+  fusion->add_option("--static-s", fo->static_s, "seconds per static position (0: mode default)")->check(finite_non_negative());
+  fusion->add_option("--static-samples", fo->static_samples, "cycles evaluated per static position (0: mode default)")->check(finite_non_negative());
+  fusion->add_option("--moving-step", fo->moving_step, "evaluate every n-th moving cycle (0: mode default)")->check(finite_non_negative());
   fusion->callback([&result, fa, fo] {
     result.action = [fa, fo] {
       fo->quick = fa->quick;
@@ -72,8 +72,8 @@ void register_eval(CLI::App& app, CommandResult& result) {
   auto da = std::make_shared<EvalArgs>();
   auto dop = std::make_shared<eval::DetectionEvalOptions>();
   auto* detection = add_eval(eval, "detection", "Randomized approach trials against a working robot", da);
-  detection->add_option("--trials", dop->trials_per_group, "trials per group (0: mode default)");
-  detection->add_option("--voxel-size", dop->voxel_size_m, "voxel size in metres (0: the workcell's)");
+  detection->add_option("--trials", dop->trials_per_group, "trials per group (0: mode default)")->check(finite_non_negative());
+  detection->add_option("--voxel-size", dop->voxel_size_m, "voxel size in metres (0: the workcell's)")->check(finite_non_negative());
   auto objects = std::make_shared<std::vector<std::string>>();
   detection->add_option("--objects", *objects, "test objects: body, arm, human (default: all)")
       ->check(CLI::IsMember({"body", "arm", "human"}))
@@ -104,12 +104,13 @@ void register_eval(CLI::App& app, CommandResult& result) {
   auto za = std::make_shared<EvalArgs>();
   auto zo = std::make_shared<eval::ZonesEvalOptions>();
   auto* zones = add_eval(eval, "zones", "Danger- and safety-zone containment properties, long run", za);
-  zones->add_option("--danger-cases", zo->danger_cases, "cases per robot (0: mode default)");
+  zones->add_option("--danger-cases", zo->danger_cases, "cases per robot (0: mode default)")->check(finite_non_negative());
   zones->add_option("--profiles-per-state", zo->profiles_per_state, "acceleration profiles per random state")
-      ->capture_default_str();
-  zones->add_option("--point-cases", zo->safety_point_cases, "safety-zone point cases (0: mode default)");
-  zones->add_option("--human-cases", zo->safety_human_cases, "safety-zone human-model cases (0: mode default)");
-  zones->add_option("--time-samples", zo->time_samples, "posed-occupancy checks per case")->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
+  zones->add_option("--point-cases", zo->safety_point_cases, "safety-zone point cases (0: mode default)")->check(finite_non_negative());
+  zones->add_option("--human-cases", zo->safety_human_cases, "safety-zone human-model cases (0: mode default)")->check(finite_non_negative());
+  zones->add_option("--time-samples", zo->time_samples, "posed-occupancy checks per case")->capture_default_str()->check(CLI::Range(1, 1000000));
   zones->add_option("--robots", zo->robots, "robots of data/robots (default: all)")->delimiter(',');
   zones->callback([&result, za, zo] {
     result.action = [za, zo] {

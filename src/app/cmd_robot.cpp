@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <cmath>
 #include <iostream>
 
 #include "app/commands.hpp"
@@ -126,6 +127,9 @@ int run_robot(const RobotArgs& a) {
   if (qd.empty()) qd.assign(size_t(m.dof()), 0.0);
   if (int(q.size()) != m.dof() || int(qd.size()) != m.dof())
     throw ConfigError(fmt::format("--q / --qd: expected {} values each, found {} and {}", m.dof(), q.size(), qd.size()));
+  for (size_t j = 0; j < q.size(); ++j)
+    if (!std::isfinite(q[j]) || !std::isfinite(qd[j]))
+      throw ConfigError(fmt::format("--q / --qd: joint {}: expected finite numbers, got {} and {}", j, q[j], qd[j]));
   RobotData d(m);
   BitGrid posed(grid), danger(grid), warning(grid);
   posed_occupancy(m, q, d, posed);
@@ -160,11 +164,13 @@ void register_robot(CLI::App& app, CommandResult& result) {
   cmd->add_option("--q", a->q, "joint positions (rad / m), one per dof");
   cmd->add_option("--qd", a->qd, "joint velocities (rad/s / m/s), one per dof");
   cmd->add_option("--png", a->png, "write a picture of the robot, danger and warning zones");
-  cmd->add_option("--voxel-size", a->voxel_size_m, "fused voxel size [m] (default 0.05)");
-  cmd->add_option("--max-accel", a->max_accel, "max acceleration of every joint [rad/s^2] (default 6)");
+  cmd->add_option("--voxel-size", a->voxel_size_m, "fused voxel size [m] (default 0.05)")->check(finite_positive());
+  cmd->add_option("--max-accel", a->max_accel, "max acceleration of every joint [rad/s^2] (default 6)")
+      ->check(finite_positive());
   cmd->add_flag("--visual", a->visual, "voxelize the <visual> geometry instead of <collision>");
   cmd->add_option("--property-cases", a->property_cases,
-                  "run the danger-zone safety property on this many random cases and report escapes");
+                  "run the danger-zone safety property on this many random cases and report escapes")
+      ->check(finite_non_negative());
   cmd->add_option("--seed", a->seed, "seed of the property run (default 1)");
   cmd->callback([&result, a] { result.action = [a] { return run_robot(*a); }; });
 }

@@ -29,7 +29,7 @@ struct RunArgs {
 void add_common(CLI::App* cmd, RunArgs& a) {
   cmd->add_option("--out", a.out, "output folder (default ./cellguard-out)");
   cmd->add_flag("--realtime", a.realtime, "pace cycles at the sensor rate (default: as fast as possible)");
-  cmd->add_option("--voxel-size", a.voxel_size_m, "override the workcell's voxel_size_m [m]");
+  cmd->add_option("--voxel-size", a.voxel_size_m, "override the workcell's voxel_size_m [m]")->check(finite_positive());
   cmd->add_option("--background", a.background, "start from a stored background file instead of learning one");
   cmd->add_flag("--quiet", a.quiet, "no console output");
   cmd->add_flag("--no-pictures", a.no_pictures, "write no PNG pictures");
@@ -79,7 +79,7 @@ void register_run(CLI::App& app, CommandResult& result) {
   auto a = std::make_shared<RunArgs>();
   auto* cmd = app.add_subcommand("run", "Run the safety cycle on a scenario (default: the embedded default scenario)");
   cmd->add_option("SCENARIO", a->scenario, "scenario YAML (default: embedded default scenario)");
-  cmd->add_option("--duration", a->duration_s, "override the scenario duration [s]");
+  cmd->add_option("--duration", a->duration_s, "override the scenario duration [s]")->check(finite_positive());
   add_common(cmd, *a);
   cmd->callback([&result, a] {
     result.action = [a] {
@@ -105,7 +105,7 @@ void register_record(CLI::App& app, CommandResult& result) {
   auto* cmd = app.add_subcommand("record", "Run a scenario live and record every sensor frame and joint state");
   cmd->add_option("SCENARIO", a->scenario, "scenario YAML ('default' for the embedded one)")->required();
   cmd->add_option("DIR", *dir, "recording folder to create")->required();
-  cmd->add_option("--duration", a->duration_s, "override the scenario duration [s]");
+  cmd->add_option("--duration", a->duration_s, "override the scenario duration [s]")->check(finite_positive());
   add_common(cmd, *a);
   cmd->callback([&result, a, dir] {
     result.action = [a, dir] {

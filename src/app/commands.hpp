@@ -24,6 +24,11 @@ void register_eval(CLI::App& app, CommandResult& result);   // eval sensors|fusi
 void register_placement(CLI::App& app, CommandResult& result);  // placement [FILE] [--suggest N]
 void register_robot(CLI::App& app, CommandResult& result);  // robot URDF [--q ...] [--qd ...] [--png F]
 
+// Number validators that also refuse nan and inf (CLI::PositiveNumber and CLI::Range let
+// nan through: every comparison with it is false).
+CLI::Validator finite_positive();      // a number > 0
+CLI::Validator finite_non_negative();  // a number >= 0 (0 often means "the default")
+
 // Parses argv and runs the chosen command; never throws.
 int run_cli(int argc, char** argv);
 

@@ -374,6 +374,10 @@ void set_voxel_size(WorkcellConfig& cfg, double voxel_size_m) {
     throw ConfigError(fmt::format("--voxel-size: expected a number > 0, got {}", voxel_size_m));
   if (voxel_size_m > (cfg.bounds_max_m - cfg.bounds_min_m).minCoeff())
     throw ConfigError(fmt::format("--voxel-size: expected at most the smallest bounds extent, got {}", voxel_size_m));
+  const Vec3d n = ((cfg.bounds_max_m - cfg.bounds_min_m) / voxel_size_m).array().ceil();
+  if (n.prod() > 2.0e8)
+    throw ConfigError(fmt::format("--voxel-size: expected at most 200 million voxels, got {:.0f} (grid {:.0f} x {:.0f} x {:.0f})",
+                                  n.prod(), n.x(), n.y(), n.z()));
   cfg.voxel_size_m = voxel_size_m;
   cfg.content_hash = fnv1a64(fmt::format("voxel_size_m={}", voxel_size_m), cfg.content_hash);
 }

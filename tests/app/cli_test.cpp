@@ -66,6 +66,33 @@ TEST(Cli, ValidateBadConfigsExitTwo) {
 
 TEST(Cli, UnknownSubcommandIsBadInput) { EXPECT_EQ(run({"frobnicate"}), 2); }
 
+// Numeric options refuse what they cannot mean before anything runs (session 7's fuzzing:
+// a negative or nan duration ran the whole scenario, a tiny voxel threw an internal error,
+// negative counts were silently taken as "the default").
+TEST(Cli, BadNumericOptionsExitTwo) {
+  const std::string urdf = std::string(CELLGUARD_SHARED_DIR) + "/data/robots/ur5e/robot.urdf";
+  const std::vector<std::vector<std::string>> bad = {
+      {"run", "--duration", "-5"},
+      {"run", "--duration", "nan"},
+      {"run", "--voxel-size", "inf"},
+      {"run", "--voxel-size", "0.0001"},  // 32 trillion voxels
+      {"record", "default", "/tmp/cg_never", "--duration", "0"},
+      {"robot", urdf, "--voxel-size", "0"},
+      {"robot", urdf, "--q", "0", "0", "0", "0", "0", "nan"},
+      {"robot", urdf, "--max-accel", "-1"},
+      {"robot", urdf, "--property-cases", "-5"},
+      {"eval", "sensors", "--repetitions", "-2"},
+      {"eval", "detection", "--voxel-size", "-0.05"},
+      {"eval", "detection", "--trials", "-1"},
+      {"eval", "zones", "--profiles-per-state", "0"},
+  };
+  for (const auto& args : bad) {
+    std::string line;
+    for (const auto& a : args) line += a + " ";
+    EXPECT_EQ(run(args), 2) << line;
+  }
+}
+
 TEST(Cli, ConfigDumpAndVersionExitZero) {
   EXPECT_EQ(run({"config", "dump"}), 0);
   EXPECT_EQ(run({"--version"}), 0);
