@@ -137,12 +137,18 @@ void SampleMarker::mark_rotation_column(const ArcFrame& f, double cos_lo, double
 }
 
 void fill_arc_angles(double cos_lo, double sin_lo, double cos_step, double sin_step, int n, float* c, float* s) {
-  int i = 0;
+  // Sample i goes to lane i / m of group i % m (m groups of four).
+  const int m = arc_angles_size(n) / 4;
+  int g = 0, lane = 0, last = 0;  // sample i: group i % m, lane i / m
+  auto next = [&] {
+    if (++g == m) g = 0, ++lane;
+  };
   for_each_rotation(cos_lo, sin_lo, cos_step, sin_step, n, [&](double cc, double ss) {
-    c[i] = float(cc), s[i] = float(ss);
-    ++i;
+    last = 4 * g + lane;
+    c[last] = float(cc), s[last] = float(ss);
+    next();
   });
-  for (; i < arc_angles_size(n); ++i) c[i] = c[n], s[i] = s[n];
+  for (; lane < 4; next()) c[4 * g + lane] = c[last], s[4 * g + lane] = s[last];
 }
 
 namespace {
@@ -228,7 +234,7 @@ void SampleMarker::mark_rotation(const ArcFrame& f, const ArcAngles& a) {
     }
     for (int k = 0; k < 4; ++k) {
       if (!in[k]) {
-        outside += i + k <= n;  // cannot happen: the sweep grid holds the robot's reach (tests check)
+        outside += arc_lane_valid(i, k, n);  // cannot happen: the sweep grid holds the robot's reach (tests check)
         continue;
       }
       words[int64_t(y[k]) * wpr + int64_t(z[k]) * nyw + (x[k] >> 6)] |= 1ull << (x[k] & 63);
@@ -296,7 +302,7 @@ void SampleMarker::mark_rotation_column(const ArcFrame& f, const ArcAngles& a, c
     }
     for (int k = 0; k < 4; ++k) {
       if (!in[k]) {
-        outside += i + k <= n ? nzs : 0;  // cannot happen (tests check)
+        outside += arc_lane_valid(i, k, n) ? nzs : 0;  // cannot happen (tests check)
         continue;
       }
       set(x[k], y[k]);
@@ -346,7 +352,7 @@ void SampleMarker::mark_plane(const ArcFrame& f, const ArcAngles& a, int nzs, ui
     const v4i x = __builtin_convertvector(X, v4i), y = __builtin_convertvector(Y, v4i);
     for (int k = 0; k < 4; ++k) {
       if (!in[k]) {
-        outside += i + k <= n ? nzs : 0;  // cannot happen (tests check)
+        outside += arc_lane_valid(i, k, n) ? nzs : 0;  // cannot happen (tests check)
         continue;
       }
       plane[int64_t(y[k]) * wpr + (x[k] >> 6)] |= 1ull << (x[k] & 63);

@@ -32,14 +32,19 @@ struct ArcFrame {
 
 
 // float(cos), float(sin) of the angles lo + i step, i = 0..n, exactly as mark_rotation's
-// recurrence computes them; c and s hold arc_angles_size(n) entries (the tail repeats the
-// last angle, so a kernel may run whole groups of four: a repeated sample sets its cell again).
+// recurrence computes them; c and s hold arc_angles_size(n) = 4 m entries, m groups of
+// four, and sample i is lane i / m of group i % m: the four lanes of a group lie a quarter
+// of the arc apart, so that their cells differ and the kernels' four read-modify-writes
+// of a group do not wait on each other (consecutive samples mostly share a cell). Lanes
+// past the last sample repeat it (a repeated sample sets its cell again).
 struct ArcAngles {
   const float* c = nullptr;
   const float* s = nullptr;
   int n = 0;
 };
 inline int arc_angles_size(int n) { return (n + 4) & ~3; }
+// Whether lane k of the group at entry i (a multiple of 4) holds a sample (not padding).
+inline bool arc_lane_valid(int i, int k, int n) { return i / 4 + k * (arc_angles_size(n) / 4) <= n; }
 void fill_arc_angles(double cos_lo, double sin_lo, double cos_step, double sin_step, int n, float* c, float* s);
 
 // Sets the bit of the model cell of each sample (consecutive samples in the same cell set
