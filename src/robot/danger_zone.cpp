@@ -307,6 +307,7 @@ void sweep_link(const RobotModel& model, RobotData& d, int link, int dst_slot) {
       // The two samples of each direction as angle tables (revolute).
       std::array<float, 4> fwd_c, fwd_s, bwd_c, bwd_s;
       bool ready = false;
+      bool z_free = false;  // its masks do not depend on the cell's z (see column_masks_z_free)
     };
     std::array<Level, kLadder> levels;
     auto level = [&](int j) -> const Level& {
@@ -318,6 +319,7 @@ void sweep_link(const RobotModel& model, RobotData& d, int link, int dst_slot) {
         l.cos_back = std::cos(m.d0 + m.width - delta), l.sin_back = std::sin(m.d0 + m.width - delta);
         fill_arc_angles(cos_d0, sin_d0, l.cos_delta, l.sin_delta, 1, l.fwd_c.data(), l.fwd_s.data());
         fill_arc_angles(l.cos_back, l.sin_back, l.cos_delta, l.sin_delta, 1, l.bwd_c.data(), l.bwd_s.data());
+        l.z_free = column_masks_z_free(m, l.step);
         l.ready = true;
       }
       return l;
@@ -338,19 +340,46 @@ void sweep_link(const RobotModel& model, RobotData& d, int link, int dst_slot) {
     std::array<ShortcutMasks, kChunk> masks;
     std::array<int, kChunk> short_list, full_list;
     int count = 0;
+    const uint64_t stage = stamp;
     auto flush = [&] {
-      for (int i = 0; i < count; ++i) {
-        const Vec3i& v = cells[size_t(i)];
-        const Vec3d p = o + c * Vec3d(double(v.x()), double(v.y()), double(v.z()));
-        frames[size_t(i)] = arc_frame(m, g, p);
-        w_cells[size_t(i)] = (p - m.a) / c;
-        // Smallest j with delta_j * r <= step: one step covers the shortcut's sub-range.
-        const double ratio = (m.prismatic ? m.width : m.width * frames[size_t(i)].r_m) / m.step_m;
-        levels_of[size_t(i)] = ratio > 1.0 ? shortcut_level(ratio) : 0;
-      }
-      for (int i = 0; i < count; ++i) {
-        const int j = levels_of[size_t(i)];
-        masks[size_t(i)] = j > 0 && j < kLadder ? shortcut_masks(m, level(j).step, c, w_cells[size_t(i)]) : ShortcutMasks{};
+      if (by_column) {
+        // A column's cells share their level and (for a z-free level) their masks: computed
+        // for the first of its cells that the stage meets, the same as for every other.
+        for (int i = 0; i < count; ++i) {
+          const Vec3i& v = cells[size_t(i)];
+          RobotData::ColumnShortcut& e = d.column_shortcut[size_t(v.x()) + size_t(g.nx()) * size_t(v.y())];
+          if (e.stage == stage) {
+            levels_of[size_t(i)] = e.level, masks[size_t(i)] = {e.forward, e.backward};
+            continue;
+          }
+          const Vec3d p = o + c * Vec3d(double(v.x()), double(v.y()), double(v.z()));
+          const ArcFrame f = arc_frame(m, g, p);
+          const double ratio = (m.width * f.r_m) / m.step_m;
+          const int j = std::min(ratio > 1.0 ? shortcut_level(ratio) : 0, kLadder);
+          ShortcutMasks k{};
+          bool z_free = std::abs(m.u.z()) == 1.0;  // the lever arm (so the level) does not depend on z
+          if (j > 0 && j < kLadder) {
+            const Level& l = level(j);
+            k = shortcut_masks(m, l.step, c, (p - m.a) / c);
+            z_free = l.z_free;
+          }
+          levels_of[size_t(i)] = j, masks[size_t(i)] = k;
+          if (z_free) e = {stage, int16_t(j), int8_t(k.forward), int8_t(k.backward)};
+        }
+      } else {
+        for (int i = 0; i < count; ++i) {
+          const Vec3i& v = cells[size_t(i)];
+          const Vec3d p = o + c * Vec3d(double(v.x()), double(v.y()), double(v.z()));
+          frames[size_t(i)] = arc_frame(m, g, p);
+          w_cells[size_t(i)] = (p - m.a) / c;
+          // Smallest j with delta_j * r <= step: one step covers the shortcut's sub-range.
+          const double ratio = (m.prismatic ? m.width : m.width * frames[size_t(i)].r_m) / m.step_m;
+          levels_of[size_t(i)] = ratio > 1.0 ? shortcut_level(ratio) : 0;
+        }
+        for (int i = 0; i < count; ++i) {
+          const int j = levels_of[size_t(i)];
+          masks[size_t(i)] = j > 0 && j < kLadder ? shortcut_masks(m, level(j).step, c, w_cells[size_t(i)]) : ShortcutMasks{};
+        }
       }
       // Classify without branching on the outcome (it is close to a coin flip): shortcut
       // cells (with their direction) and full cells go to two lists.
@@ -369,8 +398,14 @@ void sweep_link(const RobotModel& model, RobotData& d, int link, int dst_slot) {
       for (int t = 0; t < n_short; ++t) {
         const int i = short_list[size_t(t)] & 0xffff;
         const bool back = short_list[size_t(t)] >> 16;
-        const ArcFrame& f = frames[size_t(i)];
         const Level& l = level(levels_of[size_t(i)]);
+        if (by_column) {
+          const Vec3i& v = cells[size_t(i)];
+          const ArcFrame f = arc_frame(m, g, o + c * Vec3d(double(v.x()), double(v.y()), double(v.z())));
+          mk.mark_two(f, back ? l.bwd_c.data() : l.fwd_c.data(), back ? l.bwd_s.data() : l.fwd_s.data());
+          continue;
+        }
+        const ArcFrame& f = frames[size_t(i)];
         if (m.prismatic) {
           const double delta = l.step.delta;
           if (!back)

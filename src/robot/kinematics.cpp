@@ -85,6 +85,7 @@ RobotData::RobotData(const RobotModel& model)
   arc_angles_c.assign(table, 0.f);
   arc_angles_s.assign(table, 0.f);
   column_plane.assign(size_t(hits.words_per_row()) * size_t(model_geometry.ny()), 0);
+  column_shortcut.assign(size_t(model_geometry.nx()) * size_t(model_geometry.ny()), ColumnShortcut{});
 }
 
 void forward_kinematics(const RobotModel& model, std::span<const double> q, RobotData& data) {

@@ -46,6 +46,12 @@ struct RobotData {
   std::vector<float> arc_angles_c, arc_angles_s;     // fast sweep: this stage's angle tables (float cos, sin)
   size_t arc_angles_used = 0;                        // entries of arc_angles_* in use this stage
   std::vector<uint64_t> column_plane;                // fast sweep: one model-grid layer, zero between uses
+  struct ColumnShortcut {                            // fast sweep, axis along z: a column's shortcut level and masks
+    uint64_t stage = 0;                              // the stage (arc_step_stage) that wrote it, 0: none
+    int16_t level = 0;
+    int8_t forward = -1, backward = -1;
+  };
+  std::vector<ColumnShortcut> column_shortcut;       // per (x, y) of the model grid
   uint64_t arc_step_stage = 0;
   int64_t sweep_outside = 0;                  // samples that fell outside the grid (a bug if > 0)
   int64_t sweep_samples = 0;                  // fast sweep, last zone: samples taken (per cell, also in a column)

@@ -238,6 +238,33 @@ TEST(ArcSweep, EmptyNeighboursMatchCellTests) {
   }
 }
 
+// For an axis along the grid's z, a z-free shortcut step (column_masks_z_free) gives every
+// cell of a column the same masks, which lets the base joint's classification compute them
+// once per column; small steps are z-free, a tilted axis is not.
+TEST(ArcSweep, ColumnMasksDoNotDependOnZ) {
+  std::mt19937 rng(41);
+  std::uniform_real_distribution<double> u(-1, 1);
+  int z_free = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    SweepMotion m = random_motion(rng, false);
+    m.u = Vec3d(0.0, 0.0, trial % 2 ? 1.0 : -1.0);
+    const ShortcutStep s = make_shortcut_step(m, std::ldexp(m.width, -1 - int(rng() % 12)));
+    if (!column_masks_z_free(m, s)) continue;
+    ++z_free;
+    const double wx = 40 * u(rng), wy = 40 * u(rng);
+    const ShortcutMasks k0 = shortcut_masks(m, s, kCell, Vec3d(wx, wy, 40 * u(rng)));
+    for (int r = 0; r < 8; ++r) {
+      const ShortcutMasks k = shortcut_masks(m, s, kCell, Vec3d(wx, wy, 60 * u(rng)));
+      ASSERT_EQ(k.forward, k0.forward) << trial;
+      ASSERT_EQ(k.backward, k0.backward) << trial;
+    }
+  }
+  EXPECT_GT(z_free, 1500);
+  SweepMotion tilted;
+  tilted.u = Vec3d(1e-3, 0.0, 1.0).normalized();
+  EXPECT_FALSE(column_masks_z_free(tilted, make_shortcut_step(tilted, 0.01)));
+}
+
 // The shortcut level from the double's bits equals the frexp form it replaces.
 TEST(ArcSweep, ShortcutLevelMatchesFrexp) {
   std::mt19937 rng(29);

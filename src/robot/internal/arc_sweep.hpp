@@ -286,6 +286,16 @@ inline ShortcutMasks shortcut_masks(const SweepMotion& m, const ShortcutStep& s,
           moved_cube_mask(s.R.transpose() * w_cells - w_cells, s.half_bwd)};
 }
 
+// Whether, for a revolute motion about an axis exactly along the grid's z (u = (0, 0, +-1)),
+// shortcut_masks(m, s, c, w) does not depend on w.z: the rotation's z row and column are
+// exactly (0, 0, 1), so the moved cube's z range is exactly the cell's ([0, 1], neither
+// side separated, inside the block) and x, y get w.z times an exact zero. Then every cell of
+// a grid column has the masks of any other (and the same lever arm, so the same level).
+inline bool column_masks_z_free(const SweepMotion& m, const ShortcutStep& s) {
+  return !m.prismatic && m.u.x() == 0.0 && m.u.y() == 0.0 && std::abs(m.u.z()) == 1.0 && s.R(2, 2) == 1.0 &&
+         s.R(2, 0) == 0.0 && s.R(2, 1) == 0.0 && s.R(0, 2) == 0.0 && s.R(1, 2) == 0.0;
+}
+
 // For each 6-bit mask of separated sides, the block offsets whose closed cell the moved
 // cube may still touch.
 constexpr std::array<uint32_t, 64> make_shortcut_blocked() {
