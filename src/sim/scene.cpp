@@ -407,25 +407,28 @@ bool Scene::intersect_dynamic(const Vec3d& org, const Vec3d& dir, double tnear, 
   return trace(dynamic_, org, dir, tnear, tfar, time, nullptr, hit, with_local);
 }
 
-bool Scene::may_meet_dynamic(const Vec3d& org, const Vec3d& dir, double tnear, double tfar) const {
+bool Scene::may_meet_dynamic_box(int i, const Vec3d& org, const Vec3d& dir, double tnear, double tfar) const {
   constexpr double kMargin_m = 1e-3;
-  for (const Aabb& b : dynamic_bounds_) {
-    double t0 = tnear - kMargin_m, t1 = tfar + kMargin_m;
-    bool outside = false;
-    for (int a = 0; a < 3 && !outside; ++a) {
-      const double lo = b.min_m[a] - kMargin_m - org[a], hi = b.max_m[a] + kMargin_m - org[a];
-      if (std::abs(dir[a]) < 1e-12) {
-        outside = lo > 0 || hi < 0;
-        continue;
-      }
-      const double inv = 1.0 / dir[a];
-      const double ta = lo * inv, tb = hi * inv;
-      t0 = std::max(t0, std::min(ta, tb));
-      t1 = std::min(t1, std::max(ta, tb));
-      outside = t0 > t1;
+  const Aabb& b = dynamic_bounds_[size_t(i)];
+  double t0 = tnear - kMargin_m, t1 = tfar + kMargin_m;
+  for (int a = 0; a < 3; ++a) {
+    const double lo = b.min_m[a] - kMargin_m - org[a], hi = b.max_m[a] + kMargin_m - org[a];
+    if (std::abs(dir[a]) < 1e-12) {
+      if (lo > 0 || hi < 0) return false;
+      continue;
     }
-    if (!outside) return true;
+    const double inv = 1.0 / dir[a];
+    const double ta = lo * inv, tb = hi * inv;
+    t0 = std::max(t0, std::min(ta, tb));
+    t1 = std::min(t1, std::max(ta, tb));
+    if (t0 > t1) return false;
   }
+  return true;
+}
+
+bool Scene::may_meet_dynamic(const Vec3d& org, const Vec3d& dir, double tnear, double tfar) const {
+  for (int i = 0; i < int(dynamic_bounds_.size()); ++i)
+    if (may_meet_dynamic_box(i, org, dir, tnear, tfar)) return true;
   return false;
 }
 

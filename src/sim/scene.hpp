@@ -88,6 +88,8 @@ class Scene {
   // Could the ray meet a dynamic body between tnear and tfar? False only when it misses every
   // box of dynamic_bounds() (enlarged by a millimetre against single-precision rounding).
   bool may_meet_dynamic(const Vec3d& org, const Vec3d& dir_world, double tnear_m, double tfar_m) const;
+  // The same for box i of dynamic_bounds() alone.
+  bool may_meet_dynamic_box(int i, const Vec3d& org, const Vec3d& dir_world, double tnear_m, double tfar_m) const;
 
   // Unique per finalized scene (0 before finalize): the static geometry never changes after
   // finalize, so (static_id, sensor pose) keys the cameras' caches of static traces.

@@ -14,6 +14,7 @@ Simulator::Simulator(Scenario scenario, SimulatorOptions options)
   range_.resize(n);
   stereo_.resize(n);
   stereo_scratch_.resize(n);
+  range_scratch_.resize(n);
   frames_.resize(n);
   frame_truth_.resize(n);
   frame_index_.assign(n, -1);
@@ -100,8 +101,8 @@ void Simulator::render_frame(int sensor, double t_s, uint64_t sequence, DepthFra
   if (range_[size_t(sensor)]) {
     if (world_->scenario().artifacts.interference) stray_lights(sensor, t_s, sequence, stray_);
     else stray_.clear();
-    if (options_.reference_kernels) range_[size_t(sensor)]->render_reference(world_->scene(), s.T_world_sensor, stream, stray_, out);
-    else range_[size_t(sensor)]->render(world_->scene(), s.T_world_sensor, stream, stray_, out);
+    if (options_.reference_kernels) range_[size_t(sensor)]->render_reference(world_->scene(), s.T_world_sensor, stream, stray_, range_scratch_[size_t(sensor)], out);
+    else range_[size_t(sensor)]->render(world_->scene(), s.T_world_sensor, stream, stray_, range_scratch_[size_t(sensor)], out);
   } else {
     StereoCamera& cam = *stereo_[size_t(sensor)];
     if (options_.reference_kernels) cam.render_reference(world_->scene(), s.T_world_sensor, stream, stereo_scratch_[size_t(sensor)], out);

@@ -74,6 +74,7 @@ class Simulator : public FrameSource {
   std::vector<std::unique_ptr<StereoCamera>> stereo_;  // per sensor (null for range)
   std::vector<CameraRays> centre_rays_;
   std::vector<StereoCamera::Scratch> stereo_scratch_;
+  std::vector<RangeCamera::Scratch> range_scratch_;
   std::vector<StrayLight> stray_;
   std::vector<DepthFrame> frames_;        // latest rendered frame per sensor
   std::vector<FrameTruth> frame_truth_;   // its truth

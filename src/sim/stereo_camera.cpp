@@ -128,13 +128,14 @@ void StereoCamera::render(const Scene& scene, const Pose3d& T, uint64_t stream, 
   }
 
   ViewRects left, right;
-  left.build(scene.dynamic_bounds(), T);
+  left.build(scene.dynamic_bounds(), T, &rays_);
   Pose3d T_right = T;
   T_right.translation() = T * Vec3d(sensor_.stereo.baseline_m, 0, 0);
   right.build(scene.dynamic_bounds(), T_right);
   // Is the second camera's ray to a point hidden by a dynamic body?
   const auto shadowed_dynamic = [&](const Vec3d& dir, double t1, float time, const Vec3d& p_right) {
-    return right.may_hit(p_right) && scene.may_meet_dynamic(org_right, dir, 0.02, t1) &&
+    return right.any_candidate(p_right,
+                               [&](int i) { return scene.may_meet_dynamic_box(i, org_right, dir, 0.02, t1); }) &&
            scene.occluded_dynamic(org_right, dir, 0.02, t1, time);
   };
   tbb::parallel_for(tbb::blocked_range<int>(0, h), [&](const tbb::blocked_range<int>& rows) {
@@ -150,9 +151,10 @@ void StereoCamera::render(const Scene& scene, const Pose3d& T, uint64_t stream, 
         uint8_t both = 0;
         const double t_dynamic = sp.hit ? double(sp.distance_m) : tfar;
         bool on_dynamic = false;
-        if (left.may_hit(d_cam)) {
+        if (!left.tile_clear(u, v)) {
           const Vec3d dir = R * d_cam;
-          if (scene.may_meet_dynamic(org, dir, 0.02, t_dynamic) &&
+          if (left.any_candidate(u, v, d_cam,
+                                 [&](int i) { return scene.may_meet_dynamic_box(i, org, dir, 0.02, t_dynamic); }) &&
               scene.intersect_dynamic(org, dir, 0.02, t_dynamic, time, hit, true)) {
             on_dynamic = true;
             const Shaded o = shade(hit, dir, d_cam, u, v, R, org_right);

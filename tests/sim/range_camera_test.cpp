@@ -243,3 +243,76 @@ TEST(MotionBlur, GrowsWithSpeedForTheRangeCameraAndStaysSmallForStereo) {
 
 }  // namespace
 }  // namespace cellguard::sim
+
+namespace cellguard::sim {
+namespace {
+
+// Adaptive footprint sampling: a pixel rendered from its centre alone (its 3 x 3 centres saw
+// one flat surface at every tap) must give what its whole footprint would: here the phase
+// combination of a dense 6 x 6 grid of footprint points on the static scene, noise off, in
+// the default scenario with the worker at the robot. Pixels with a discontinuity must still
+// be sub-sampled, and the flat share is large (that is where the time is saved).
+TEST(RangeCamera, PixelsRenderedFromTheirCentreMatchTheirWholeFootprint) {
+  Scenario sc = default_scenario();
+  sc.artifacts.noise = false;
+  Simulator sim(sc, SimulatorOptions{false, false});
+  DepthFrame f;
+  sim.render_frame(0, 14.0, 5, f);  // poses the scene
+  const SensorConfig& s = sim.world().workcell().sensors[0];
+  const RangeCamera cam(s, sc.artifacts, sim.world().materials());
+  RangeCamera::Scratch scratch;
+  cam.render(sim.world().scene(), s.T_world_sensor, 5, {}, scratch, f);
+  const Scene& scene = sim.world().scene();
+  const Mat3d R = s.T_world_sensor.linear();
+  const Vec3d org = s.T_world_sensor.translation();
+  int flat = 0, checked = 0, discontinuities = 0, sampled_at_discontinuities = 0;
+  double worst = 0;
+  for (int v = 0; v < s.height_px; ++v)
+    for (int u = 0; u < s.width_px; ++u) {
+      const int px = v * s.width_px + u;
+      flat += scratch.flat[size_t(px)];
+      // The dense footprint at mid-exposure, full scene.
+      double I = 0, Q = 0, lo = 1e9, hi = 0;
+      bool all_hit = true, all_static = true;
+      for (int i = 0; i < 6; ++i)
+        for (int j = 0; j < 6; ++j) {
+          const Vec3d d = R * cam.rays().ray(u, v, (i + 0.5) / 6 - 0.5, (j + 0.5) / 6 - 0.5);
+          Hit hit;
+          if (!scene.intersect(org, d, 0.02, 15.0, 0.5f, hit, false)) {
+            all_hit = false;
+            continue;
+          }
+          all_static &= label_kind(hit.label) == LabelKind::static_object;
+          const Material& m = sim.world().materials()[hit.material];
+          const double a = cam.return_amplitude(m, std::abs(hit.normal_world.dot(d)), hit.distance_m);
+          const double phi = 6.283185307179586 * hit.distance_m / s.max_range_m;
+          I += a * std::cos(phi);
+          Q += a * std::sin(phi);
+          lo = std::min(lo, double(hit.distance_m));
+          hi = std::max(hi, double(hit.distance_m));
+        }
+      if (all_hit && hi - lo > 0.1) {
+        ++discontinuities;
+        sampled_at_discontinuities += !scratch.flat[size_t(px)];
+      }
+      if (!scratch.flat[size_t(px)] || !all_hit || !all_static || f.depth_m[px] <= 0) continue;
+      double phi = std::atan2(Q, I);
+      if (phi < 0) phi += 6.283185307179586;
+      const double footprint_range = phi / 6.283185307179586 * s.max_range_m;
+      const double measured = f.depth_m[px] / double(cam.rays().centre(px).z());
+      worst = std::max(worst, std::abs(measured - footprint_range) / RangeCamera::flat_tolerance_m(footprint_range));
+      ++checked;
+    }
+  EXPECT_GT(checked, s.width_px * s.height_px / 3);
+  EXPECT_LT(worst, 1.0) << "a flat pixel is off its footprint's range by more than the flatness tolerance";
+  EXPECT_GT(discontinuities, 500);
+  EXPECT_GT(sampled_at_discontinuities, 0.98 * discontinuities)
+      << "pixels whose footprint spans a step of over 10 cm are sub-sampled";
+  RecordProperty("flat_share", std::to_string(double(flat) / (s.width_px * s.height_px)));
+  RecordProperty("worst_over_tolerance", std::to_string(worst));
+  RecordProperty("sampled_at_discontinuities",
+                 std::to_string(sampled_at_discontinuities) + " of " + std::to_string(discontinuities));
+}
+
+}  // namespace
+}  // namespace cellguard::sim
