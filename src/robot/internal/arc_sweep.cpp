@@ -192,7 +192,10 @@ inline void set_bits4(uint8_t* bytes, v4i bidx, v4i x) {
 
 // Lane k of group i is sample i + k; each coordinate is (F0 + c E1) + s E2 in float, the
 // operations of mark_rotation's lanes, so the positions are bit-identical.
-void SampleMarker::mark_rotation(const ArcFrame& f, const ArcAngles& a) {
+void SampleMarker::mark_rotation(const ArcFrame& f, const ArcAngles& angles) {
+  // Locals: the byte stores may alias anything in memory, which would reload members.
+  const ArcAngles a = angles;
+  const bool bytes_ok = bytes_ok_;
   const v4f F0x = splat(float(f.F0.x())), F0y = splat(float(f.F0.y())), F0z = splat(float(f.F0.z()));
   const v4f E1x = splat(float(f.E1.x())), E1y = splat(float(f.E1.y())), E1z = splat(float(f.E1.z()));
   const v4f E2x = splat(float(f.E2.x())), E2y = splat(float(f.E2.y())), E2z = splat(float(f.E2.z()));
@@ -213,7 +216,7 @@ void SampleMarker::mark_rotation(const ArcFrame& f, const ArcAngles& a) {
       const v4f X = (F0x + c * E1x) + s * E2x, Y = (F0y + c * E1y) + s * E2y, Z = (F0z + c * E1z) + s * E2z;
       const v4i x = __builtin_convertvector(X, v4i), y = __builtin_convertvector(Y, v4i),
                 z = __builtin_convertvector(Z, v4i);
-      if (bytes_ok_) set_bits4(bytes, y * wpr8 + z * nyw8 + (x >> 3), x);
+      if (bytes_ok) set_bits4(bytes, y * wpr8 + z * nyw8 + (x >> 3), x);
       else
         for (int k = 0; k < 4; ++k) words[int64_t(y[k]) * wpr + int64_t(z[k]) * nyw + (x[k] >> 6)] |= 1ull << (x[k] & 63);
       lx = vmin(lx, x), ly = vmin(ly, y), lz = vmin(lz, z);
@@ -250,7 +253,8 @@ void SampleMarker::mark_rotation(const ArcFrame& f, const ArcAngles& a) {
   state_.last_word = -1;
 }
 
-void SampleMarker::mark_rotation_column(const ArcFrame& f, const ArcAngles& a, const int* zs, int nzs) {
+void SampleMarker::mark_rotation_column(const ArcFrame& f, const ArcAngles& angles, const int* zs, int nzs) {
+  const ArcAngles a = angles;  // a local (stores to the grid would reload a member)
   if (nzs <= 0) return;
   const v4f F0x = splat(float(f.F0.x())), F0y = splat(float(f.F0.y()));
   const v4f E1x = splat(float(f.E1.x())), E1y = splat(float(f.E1.y()));
@@ -320,7 +324,10 @@ void SampleMarker::mark_rotation_column(const ArcFrame& f, const ArcAngles& a, c
   state_.last_word = -1;
 }
 
-void SampleMarker::mark_plane(const ArcFrame& f, const ArcAngles& a, int nzs, uint64_t* plane, PlaneBox& pb) {
+void SampleMarker::mark_plane(const ArcFrame& f, const ArcAngles& angles, int nzs, uint64_t* plane, PlaneBox& pb) {
+  // Locals: the byte stores may alias anything in memory, which would reload members.
+  const ArcAngles a = angles;
+  const bool bytes_ok = bytes_ok_;
   if (nzs <= 0) return;
   const v4f F0x = splat(float(f.F0.x())), F0y = splat(float(f.F0.y()));
   const v4f E1x = splat(float(f.E1.x())), E1y = splat(float(f.E1.y()));
@@ -339,7 +346,7 @@ void SampleMarker::mark_plane(const ArcFrame& f, const ArcAngles& a, int nzs, ui
       const v4f c = load4(a.c + i), s = load4(a.s + i);
       const v4f X = (F0x + c * E1x) + s * E2x, Y = (F0y + c * E1y) + s * E2y;
       const v4i x = __builtin_convertvector(X, v4i), y = __builtin_convertvector(Y, v4i);
-      if (bytes_ok_) set_bits4(pbytes, y * wpr8 + (x >> 3), x);
+      if (bytes_ok) set_bits4(pbytes, y * wpr8 + (x >> 3), x);
       else
         for (int k = 0; k < 4; ++k) plane[int64_t(y[k]) * wpr + (x[k] >> 6)] |= 1ull << (x[k] & 63);
       lx = vmin(lx, x), ly = vmin(ly, y), hx = vmax(hx, x), hy = vmax(hy, y);
