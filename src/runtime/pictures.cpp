@@ -2,7 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
+#include <string_view>
 
 #include "io/draw.hpp"
 #include "io/image_write.hpp"
@@ -22,7 +24,8 @@ const char* command_name(Command c) { return c == Command::run ? "RUN" : c == Co
 
 }  // namespace
 
-Pictures::Pictures(const Pipeline& pipeline, int sensor) : p_(pipeline), sensor_(sensor), safety_(pipeline.grid()) {}
+Pictures::Pictures(const Pipeline& pipeline, int sensor)
+    : p_(pipeline), sensor_(sensor), safety_(pipeline.grid()), hidden_in_danger_(pipeline.grid()) {}
 
 bool Pictures::project(const Vec3d& p_world, Vec2d& uv, double& depth_m) const {
   const SensorConfig& s = p_.config().sensors[size_t(sensor_)];
@@ -91,34 +94,67 @@ Image<Rgb8> Pictures::sensor_view(const SafetyCycle& cycle, const DepthFrame* fr
   return img;
 }
 
+// Top-down map, every column projected (any height). Layers, back to front: unobserved
+// possibly-a-person space (pale: in an unobserved cell it is most of the map), warning and
+// danger zones, unobserved space inside a danger zone (the usual cause of a HALT with nobody
+// seen: strong), the static scene, the robots, observed people; circles where a robot's
+// nearest contact is; a legend below.
 Image<Rgb8> Pictures::top_view(const SafetyCycle& cycle, const CycleReport& report) {
   const GridGeometry& g = p_.grid();
   const int scale = std::max(1, 480 / std::max(g.nx(), g.ny()));
-  Image<Rgb8> img(g.nx() * scale, g.ny() * scale + 16, kWhite);
-  auto paint = [&](const BitGrid& grid, Rgb8 color) {
-    grid.for_each_set([&](int x, int y, int) {
-      const int v0 = (g.ny() - 1 - y) * scale + 16;  // +y up in the picture
-      io::fill_rect(img, x * scale, v0, x * scale + scale - 1, v0 + scale - 1, color);
+  constexpr int kTitle_px = 16, kLegend_px = 34;
+  const int map_h = g.ny() * scale;
+  Image<Rgb8> img(g.nx() * scale, kTitle_px + map_h + kLegend_px, kWhite);
+  const auto cell_v = [&](int y) { return (g.ny() - 1 - y) * scale + kTitle_px; };  // +y up in the picture
+  auto paint = [&](const BitGrid& grid, Rgb8 color, int min_z = 0) {
+    grid.for_each_set([&](int x, int y, int z) {
+      if (z < min_z) return;
+      io::fill_rect(img, x * scale, cell_v(y), x * scale + scale - 1, cell_v(y) + scale - 1, color);
     });
   };
-  if (const auto* bg = cycle.background()) paint(bg->static_occupied(), kBackground);
-  for (size_t r = 0; r < p_.robots().size(); ++r) paint(cycle.warning_zone(int(r)), Rgb8{255, 215, 160});
-  for (size_t r = 0; r < p_.robots().size(); ++r) paint(cycle.danger_zone(int(r)), Rgb8{250, 160, 160});
+  const Rgb8 kUnobservedPale{228, 210, 242}, kWarningPale{255, 215, 160}, kDangerPale{250, 160, 160};
+  if (!cycle.learning()) paint(cycle.foreground().unobserved, kUnobservedPale);
+  for (size_t r = 0; r < p_.robots().size(); ++r) paint(cycle.warning_zone(int(r)), kWarningPale);
+  for (size_t r = 0; r < p_.robots().size(); ++r) paint(cycle.danger_zone(int(r)), kDangerPale);
+  if (!cycle.learning())
+    for (size_t r = 0; r < p_.robots().size(); ++r) {
+      hidden_in_danger_ = cycle.foreground().unobserved;
+      hidden_in_danger_ &= cycle.danger_zone(int(r));
+      paint(hidden_in_danger_, kUnobserved);
+    }
+  // The static scene from 0.15 m above the floor's own layers up (lower, the floor's noisy
+  // hit band would speckle the whole map).
+  if (const auto* bg = cycle.background())
+    paint(bg->static_occupied(), kBackground, bg->floor_layers() + int(std::ceil(0.15 / g.voxel_size_m())));
   for (size_t r = 0; r < p_.robots().size(); ++r) paint(cycle.robot_posed(int(r)), kRobot);
-  if (!cycle.learning()) {
-    paint(cycle.foreground().unobserved, kUnobserved);
-    paint(cycle.foreground().observed, kObserved);
-  }
-  // sensors
+  if (!cycle.learning()) paint(cycle.foreground().observed, kObserved);
   for (const auto& s : p_.config().sensors) {
     const Vec3i v = g.voxel_of(s.T_world_sensor.translation());
-    const int u = std::clamp(v.x(), 0, g.nx() - 1) * scale, vv = (g.ny() - 1 - std::clamp(v.y(), 0, g.ny() - 1)) * scale + 16;
+    const int u = std::clamp(v.x(), 0, g.nx() - 1) * scale, vv = cell_v(std::clamp(v.y(), 0, g.ny() - 1));
     io::fill_circle(img, u + scale / 2.0, vv + scale / 2.0, 5, kBlack);
+  }
+  for (const RobotReport& rr : report.robots) {
+    if (!rr.has_where || rr.command == Command::run) continue;
+    const Vec3i v = g.voxel_of(rr.where_m);
+    const int u = std::clamp(v.x(), 0, g.nx() - 1) * scale + scale / 2, vv = cell_v(std::clamp(v.y(), 0, g.ny() - 1)) + scale / 2;
+    io::draw_circle(img, u, vv, 4 * scale, rr.command == Command::halt ? kDanger : kWarning, 2);
   }
   std::string text = fmt::format("top view t={:.2f}s", report.time_s);
   for (size_t r = 0; r < report.robots.size(); ++r)
     text += fmt::format("  {} {}", p_.config().robots[r].id, command_name(report.robots[r].command));
   io::draw_text(img, 3, 12, text, kBlack, 11.0);
+  const struct { Rgb8 color; const char* label; } legend[] = {
+      {kBackground, "static"},          {kRobot, "robot"},          {kDangerPale, "danger zone"},
+      {kWarningPale, "warning zone"},   {kObserved, "person seen"}, {kUnobservedPale, "unseen, could be a person"},
+      {kUnobserved, "unseen in a danger zone"}};
+  int u = 3, v = kTitle_px + map_h + 4;
+  for (const auto& e : legend) {
+    const int w = 13 + int(7.6 * double(std::string_view(e.label).size())) + 12;
+    if (u + w > img.width()) u = 3, v += 15;
+    io::fill_rect(img, u, v, u + 9, v + 9, e.color);
+    io::draw_text(img, u + 13, v + 9, e.label, kBlack, 10.0);
+    u += w;
+  }
   return img;
 }
 

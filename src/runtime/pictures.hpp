@@ -40,6 +40,7 @@ class Pictures {
   const Pipeline& p_;
   int sensor_;
   BitGrid safety_;
+  BitGrid hidden_in_danger_;  // top view scratch
 };
 
 }  // namespace cellguard::runtime
