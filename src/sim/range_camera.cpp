@@ -153,7 +153,7 @@ void RangeCamera::finish_pixel(const Scene& scene, std::span<const StrayLight> s
   const bool weak = amplitude < std::max(sensor_.range.min_ir_return, 1e-6);
   const bool dropped = (art.ir_dropouts ? (weak || sum.saturated) : amplitude <= 1e-9) || moved;
   if (sum.any && !dropped) {
-    if (art.noise) range += depth_sigma_m(sensor_, range, std::min(amplitude, 1.0)) * rng.normal();
+    if (art.noise) range += depth_sigma_m(sensor_, range, std::min(amplitude, 1.0)) * rng.gaussian();
     const double z = range * double(rays_.centre(px).z());
     if (range >= sensor_.min_range_m && range < r_amb && z > 0) depth = float(z);
   }

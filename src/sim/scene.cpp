@@ -92,6 +92,41 @@ void add_corners(const Eigen::Matrix<double, 3, 4>& M, const Vec3d& lo, const Ve
 
 Aabb empty_box() { return {Vec3d::Constant(1e300), Vec3d::Constant(-1e300)}; }
 
+// Slab test of the ray o + t d, t in [t0, t1], against [lo, hi].
+bool ray_meets_box(const Vec3d& o, const Vec3d& d, double t0, double t1, const Vec3d& lo_w, const Vec3d& hi_w) {
+  for (int a = 0; a < 3; ++a) {
+    const double lo = lo_w[a] - o[a], hi = hi_w[a] - o[a];
+    if (std::abs(d[a]) < 1e-12) {
+      if (lo > 0 || hi < 0) return false;
+      continue;
+    }
+    const double inv = 1.0 / d[a];
+    const double ta = lo * inv, tb = hi * inv;
+    t0 = std::max(t0, std::min(ta, tb));
+    t1 = std::min(t1, std::max(ta, tb));
+    if (t0 > t1) return false;
+  }
+  return true;
+}
+
+// The frame box of points given in the frame (A, b), grown by margin_local per axis.
+Scene::FrameBox frame_box(const Mat3d& A, const Vec3d& b, std::initializer_list<Vec3d> lo_hi_pairs_world,
+                          const Vec3d& pad_local) {
+  Scene::FrameBox f;
+  f.A = A;
+  f.b = b;
+  f.lo = Vec3d::Constant(1e300);
+  f.hi = Vec3d::Constant(-1e300);
+  for (const Vec3d& p : lo_hi_pairs_world) {
+    const Vec3d q = A * p + b;
+    f.lo = f.lo.cwiseMin(q);
+    f.hi = f.hi.cwiseMax(q);
+  }
+  f.lo -= pad_local;
+  f.hi += pad_local;
+  return f;
+}
+
 }  // namespace
 
 struct Scene::Rigid {
@@ -112,6 +147,7 @@ struct Scene::Person {
   std::array<Pose3d, kBodyPartCount> T0, T1;      // rigid part frames (texture)
   std::array<Eigen::Matrix<double, 3, 4>, kSolidParts.size()> M0, M1;  // scaled solid transforms
   std::array<Aabb, kBodyPartCount> bounds;  // per part, over the exposure
+  std::array<FrameBox, kBodyPartCount> frame_boxes;  // per part, over the exposure, in its own frame
   bool visible = false;
 };
 
@@ -288,6 +324,49 @@ void Scene::set_person(int handle, const BodyPose& pose0, const BodyPose& pose1,
       }
       for (int i = 0; i < kBodyPartCount; ++i) (t == 0 ? p.T0 : p.T1)[size_t(i)] = poses[t]->parts[size_t(i)].T_world_part;
     }
+    // Frame boxes. Capsules: along the start pose's axis; both poses' segments +- radius.
+    constexpr double kMargin_m = 1e-3;
+    for (size_t i = 0; i < kCapsuleParts.size(); ++i) {
+      const BodyPrimitive& c0 = pose0[kCapsuleParts[i]];
+      const BodyPrimitive& c1 = pose1[kCapsuleParts[i]];
+      const Vec3d axis = c0.b_m - c0.a_m;
+      Mat3d B = Mat3d::Identity();  // rows: the frame's axes
+      if (axis.norm() > 1e-9) {
+        const Vec3d e = axis.normalized();
+        const Vec3d any = std::abs(e.x()) < 0.9 ? Vec3d::UnitX() : Vec3d::UnitY();
+        const Vec3d n1 = e.cross(any).normalized(), n2 = e.cross(n1);
+        B.row(0) = e.transpose();
+        B.row(1) = n1.transpose();
+        B.row(2) = n2.transpose();
+      }
+      const double r = std::max(c0.radius_m, c1.radius_m) + kMargin_m;
+      p.frame_boxes[size_t(kCapsuleParts[i])] =
+          frame_box(B, -(B * c0.a_m), {c0.a_m, c0.b_m, c1.a_m, c1.b_m}, Vec3d::Constant(r));
+    }
+    // Ellipsoids and feet: the unit sphere / cube [-1, 1]^3 of the start pose's scaled frame,
+    // and the end pose's cube corners in it.
+    for (size_t k = 0; k < kSolidParts.size(); ++k) {
+      const Mat3d L0 = p.M0[k].leftCols<3>();
+      const Mat3d A = L0.inverse();
+      const Vec3d b = -(A * p.M0[k].col(3));
+      FrameBox f;
+      f.A = A;
+      f.b = b;
+      f.lo = Vec3d::Constant(-1);
+      f.hi = Vec3d::Constant(1);
+      for (int c = 0; c < 8; ++c) {
+        const Vec3d u(c & 1 ? 1 : -1, c & 2 ? 1 : -1, c & 4 ? 1 : -1);
+        const Vec3d q = A * (p.M1[k].leftCols<3>() * u + p.M1[k].col(3)) + b;
+        f.lo = f.lo.cwiseMin(q);
+        f.hi = f.hi.cwiseMax(q);
+      }
+      for (int a = 0; a < 3; ++a) {
+        const double pad = kMargin_m / std::max(L0.col(a).norm(), 1e-9);
+        f.lo[a] -= pad;
+        f.hi[a] += pad;
+      }
+      p.frame_boxes[size_t(kSolidParts[k])] = f;
+    }
     rtcCommitGeometry(p.curves);
     for (auto g : p.solids) rtcCommitGeometry(g);
   }
@@ -305,16 +384,40 @@ void Scene::commit() {
   // Linear motion blur moves every point of a body on a line between its two poses, so the
   // box of both poses holds the body throughout the exposure.
   dynamic_bounds_.clear();
+  dynamic_frame_boxes_.clear();
+  constexpr double kMargin_m = 1e-3;  // against Embree's single-precision geometry
   for (const auto& r : rigids_) {
     if (!r->visible) continue;
     Aabb b = empty_box();
     for (const Pose3d* T : {&r->T0, &r->T1}) add_corners(affine_of(*T, Vec3d::Ones()), r->lo_body, r->hi_body, b);
     dynamic_bounds_.push_back(b);
+    // In the body frame at the start: the mesh bounds and the corners of its end pose.
+    const Mat3d A = r->T0.linear().transpose();
+    const Vec3d t = -(A * r->T0.translation());
+    FrameBox f;
+    f.A = A;
+    f.b = t;
+    f.lo = r->lo_body;
+    f.hi = r->hi_body;
+    const Eigen::Matrix<double, 3, 4> M1 = affine_of(r->T1, Vec3d::Ones());
+    for (int c = 0; c < 8; ++c) {
+      const Vec3d p(c & 1 ? r->hi_body.x() : r->lo_body.x(), c & 2 ? r->hi_body.y() : r->lo_body.y(),
+                    c & 4 ? r->hi_body.z() : r->lo_body.z());
+      const Vec3d q = A * (M1.leftCols<3>() * p + M1.col(3)) + t;
+      f.lo = f.lo.cwiseMin(q);
+      f.hi = f.hi.cwiseMax(q);
+    }
+    f.lo -= Vec3d::Constant(kMargin_m);
+    f.hi += Vec3d::Constant(kMargin_m);
+    dynamic_frame_boxes_.push_back(f);
   }
   for (const auto& p : people_)
     if (p->visible)
-      for (const Aabb& b : p->bounds)
-        if (b.min_m.x() <= b.max_m.x()) dynamic_bounds_.push_back(b);
+      for (size_t k = 0; k < p->bounds.size(); ++k)
+        if (p->bounds[k].min_m.x() <= p->bounds[k].max_m.x()) {
+          dynamic_bounds_.push_back(p->bounds[k]);
+          dynamic_frame_boxes_.push_back(p->frame_boxes[k]);
+        }
 }
 
 Pose3d Scene::interpolate(const Pose3d& a, const Pose3d& b, float time) const {
@@ -410,20 +513,11 @@ bool Scene::intersect_dynamic(const Vec3d& org, const Vec3d& dir, double tnear, 
 bool Scene::may_meet_dynamic_box(int i, const Vec3d& org, const Vec3d& dir, double tnear, double tfar) const {
   constexpr double kMargin_m = 1e-3;
   const Aabb& b = dynamic_bounds_[size_t(i)];
-  double t0 = tnear - kMargin_m, t1 = tfar + kMargin_m;
-  for (int a = 0; a < 3; ++a) {
-    const double lo = b.min_m[a] - kMargin_m - org[a], hi = b.max_m[a] + kMargin_m - org[a];
-    if (std::abs(dir[a]) < 1e-12) {
-      if (lo > 0 || hi < 0) return false;
-      continue;
-    }
-    const double inv = 1.0 / dir[a];
-    const double ta = lo * inv, tb = hi * inv;
-    t0 = std::max(t0, std::min(ta, tb));
-    t1 = std::min(t1, std::max(ta, tb));
-    if (t0 > t1) return false;
-  }
-  return true;
+  const double t0 = tnear - kMargin_m, t1 = tfar + kMargin_m;
+  if (!ray_meets_box(org, dir, t0, t1, b.min_m - Vec3d::Constant(kMargin_m), b.max_m + Vec3d::Constant(kMargin_m)))
+    return false;
+  const FrameBox& f = dynamic_frame_boxes_[size_t(i)];
+  return ray_meets_box(f.A * org + f.b, f.A * dir, t0, t1, f.lo, f.hi);
 }
 
 bool Scene::may_meet_dynamic(const Vec3d& org, const Vec3d& dir, double tnear, double tfar) const {

@@ -88,8 +88,18 @@ class Scene {
   // Could the ray meet a dynamic body between tnear and tfar? False only when it misses every
   // box of dynamic_bounds() (enlarged by a millimetre against single-precision rounding).
   bool may_meet_dynamic(const Vec3d& org, const Vec3d& dir_world, double tnear_m, double tfar_m) const;
-  // The same for box i of dynamic_bounds() alone.
+  // The same for body i of dynamic_bounds() alone: its world box, then a tighter box in the
+  // body's own frame at the exposure start (rigid bodies: the mesh bounds; capsules: along
+  // their axis; ellipsoids and feet: their scaled frame) that holds the body at both poses and
+  // hence throughout the exposure (linear motion blur moves each point on the segment
+  // between its two poses).
   bool may_meet_dynamic_box(int i, const Vec3d& org, const Vec3d& dir_world, double tnear_m, double tfar_m) const;
+
+  // A box [lo, hi] in an affine frame: local = A * world + b.
+  struct FrameBox {
+    Mat3d A = Mat3d::Identity();
+    Vec3d b = Vec3d::Zero(), lo = Vec3d::Zero(), hi = Vec3d::Zero();
+  };
 
   // Unique per finalized scene (0 before finalize): the static geometry never changes after
   // finalize, so (static_id, sensor pose) keys the cameras' caches of static traces.
@@ -134,6 +144,7 @@ class Scene {
   std::vector<std::unique_ptr<Person>> people_;
   std::vector<Entry> entries_;              // by geometry id in top_
   std::vector<Aabb> dynamic_bounds_;
+  std::vector<FrameBox> dynamic_frame_boxes_;  // same order
   bool finalized_ = false;
   uint64_t static_id_ = 0;
   std::string error_;

@@ -177,7 +177,7 @@ void StereoCamera::render(const Scene& scene, const Pose3d& T, uint64_t stream, 
             if (shadowed_dynamic(to / dist, dist - std::max(0.02, 0.01 * dist), time, R.transpose() * to)) both = 0;
           }
         }
-        if (art.noise) gray += float(art.image_noise * rng.normal());
+        if (art.noise) gray += float(art.image_noise * rng.gaussian());
         s.gray[px] = gray;
         s.z_true[px] = z;
         s.period_px[px] = period;
@@ -227,7 +227,7 @@ void StereoCamera::render_with(const Trace& trace, const Shadowed& shadowed, con
           both = !art.stereo_occlusion ||
                  (o.in_view && !shadowed(org_right, o.to_dir, 0.02, o.shadow_tfar, time, o.p_right));
         }
-        if (art.noise) gray += float(art.image_noise * rng.normal());
+        if (art.noise) gray += float(art.image_noise * rng.gaussian());
         s.gray[px] = gray;
         s.z_true[px] = z;
         s.period_px[px] = period;
@@ -269,7 +269,7 @@ void StereoCamera::match(uint64_t stream, Scratch& s, DepthFrame& out) const {
         if (z > 0 && s.seen_by_both[px] && textured) {
           PixelRng rng(stream2, px);
           double d = fx * b / z;
-          if (art.noise) d += sensor_.stereo.disparity_sigma_px * rng.normal();
+          if (art.noise) d += sensor_.stereo.disparity_sigma_px * rng.gaussian();
           if (art.wrong_matches && s.period_px[px] > 0 && rng.uniform() < art.wrong_match_rate)
             d += (rng.uniform() < 0.5 ? -1.0 : 1.0) * s.period_px[px];
           if (d > 0) {

@@ -3,6 +3,10 @@
 // renderers against their reference renderers, bit for bit.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
 #include "sim/rng.hpp"
 #include "sim/simulator.hpp"
 
@@ -74,6 +78,48 @@ TEST(Cameras, FastRenderersGiveTheReferenceFramesWithInterferenceAndWithoutBlur)
   sc.artifacts.motion_blur = false;
   sc.artifacts.mixed_pixels = false;
   expect_same_frames(sc, {14.0});
+}
+
+// The cameras' noise draws (ziggurat) against the Box-Muller twin: the same standard normal.
+// Moments and quantiles of 2M draws each; the tolerances are about 5 standard errors.
+TEST(PixelRng, ZigguratGaussianMatchesBoxMuller) {
+  constexpr int kN = 2000000;
+  std::vector<double> zig, bm;
+  zig.reserve(kN);
+  bm.reserve(kN);
+  for (int i = 0; i < kN / 100; ++i) {
+    PixelRng a(12345, uint64_t(i)), b(54321, uint64_t(i));
+    for (int j = 0; j < 100; ++j) {
+      zig.push_back(a.gaussian());
+      bm.push_back(b.normal());
+    }
+  }
+  for (const auto* v : {&zig, &bm}) {
+    double m1 = 0, m2 = 0, m4 = 0;
+    for (double x : *v) {
+      m1 += x;
+      m2 += x * x;
+      m4 += x * x * x * x;
+    }
+    m1 /= kN;
+    m2 /= kN;
+    m4 /= kN;
+    EXPECT_NEAR(m1, 0.0, 5 * std::sqrt(1.0 / kN));
+    EXPECT_NEAR(m2, 1.0, 5 * std::sqrt(2.0 / kN));
+    EXPECT_NEAR(m4, 3.0, 5 * std::sqrt(96.0 / kN));
+  }
+  std::sort(zig.begin(), zig.end());
+  std::sort(bm.begin(), bm.end());
+  // Quantiles of N(0, 1) at 0.1 %, 2.5 %, 16 %, 50 %, 84 %, 97.5 %, 99.9 %.
+  const double p[] = {0.001, 0.025, 0.16, 0.5, 0.84, 0.975, 0.999};
+  const double q[] = {-3.0902, -1.9600, -0.99446, 0.0, 0.99446, 1.9600, 3.0902};
+  for (int i = 0; i < 7; ++i) {
+    const size_t k = size_t(p[i] * kN);
+    EXPECT_NEAR(zig[k], q[i], 0.02) << p[i];
+    EXPECT_NEAR(bm[k], q[i], 0.02) << p[i];
+  }
+  EXPECT_GT(zig.front(), -7.0);
+  EXPECT_LT(zig.front(), -4.0) << "the tail beyond the ziggurat's base layer is sampled";
 }
 
 }  // namespace
