@@ -1,8 +1,9 @@
 #pragma once
 // Time-of-flight range camera (SwissRanger SR4000-like). A ToF pixel integrates four
 // correlation samples (taps C0..C3) one after another during its exposure; here each tap
-// traces the same stratified, per-frame jittered set of points of the pixel footprint at a
-// time inside its quarter of the exposure. Every ray
+// traces the pixel's centre (where its footprint sees one flat surface) or the same
+// stratified, per-frame jittered set of points of the pixel footprint (elsewhere; see
+// render()) at a time inside its quarter of the exposure. Every ray
 // returns amplitude a = reflectivity * cos(incidence) * (r_ref / r)^2 (+ a specular lobe) at
 // phase 2 pi r / R_amb; the taps accumulate a cos(phi - k pi/2); range = atan2(C1 - C3,
 // C0 - C2) * R_amb / 2 pi, amplitude = |(C0 - C2, C1 - C3)| / 2. So:
