@@ -6,10 +6,10 @@
 #include <cmath>
 #include <string_view>
 
+#include "background/dilation.hpp"
 #include "io/draw.hpp"
 #include "io/image_write.hpp"
 #include "io/plot.hpp"
-#include "safety/safety_zone.hpp"
 #include "sensors/camera_model.hpp"
 
 namespace cellguard::runtime {
@@ -25,7 +25,8 @@ const char* command_name(Command c) { return c == Command::run ? "RUN" : c == Co
 }  // namespace
 
 Pictures::Pictures(const Pipeline& pipeline, int sensor)
-    : p_(pipeline), sensor_(sensor), safety_(pipeline.grid()), hidden_in_danger_(pipeline.grid()) {}
+    : p_(pipeline), sensor_(sensor), safety_(pipeline.grid()), hidden_in_danger_(pipeline.grid()),
+      seen_people_(pipeline.grid()) {}
 
 bool Pictures::project(const Vec3d& p_world, Vec2d& uv, double& depth_m) const {
   const SensorConfig& s = p_.config().sensors[size_t(sensor_)];
@@ -68,14 +69,34 @@ Image<Rgb8> Pictures::sensor_view(const SafetyCycle& cycle, const DepthFrame* fr
     splat(cycle.danger_zone(int(r)), mask);
     io::blend_mask(img, mask, kDanger, 0.40);
   }
-  if (!cycle.learning() && !cycle.components().empty()) {
-    safety_.clear();
-    const safety::ZoneStencil stencil(safety::ZoneRadius(cycle.safety_radius_m(), p_.grid().voxel_size_m()));
-    safety::materialize_safety_zone(cycle.component_buffers(), -1, stencil, safety_);
+  if (!cycle.learning()) {
+    // Safety zones around what the sensors see (people); unseen space is drawn only where it
+    // lies in a danger zone (elsewhere, in an unobserved cell, it would tint the whole view).
+    if (!safety_dilator_ || safety_dilator_->radius_m() != cycle.safety_radius_m())
+      safety_dilator_ = std::make_unique<background::BallDilator>(p_.grid(), cycle.safety_radius_m());
+    // People seen: the observed voxels of components with at least N_p of them (single noisy
+    // voxels are components of their own and would zone the whole view).
+    seen_people_.clear();
+    const auto& buffers = cycle.component_buffers();
+    for (size_t i = 0; i < buffers.runs.size(); ++i) {
+      const int32_t id = buffers.run_label[i];
+      if (id < 0 || cycle.components()[size_t(id)].observed_voxels < p_.config().people.min_blob_voxels) continue;
+      const auto& run = buffers.runs[i];
+      for (int x = run.x0; x <= run.x1; ++x) seen_people_.set(x, run.y, run.z);
+    }
+    seen_people_ &= cycle.foreground().observed;
+    safety_dilator_->apply(seen_people_, safety_);
     mask.fill(0);
     splat(safety_, mask);
     io::blend_mask(img, mask, kSafety, 0.35);
     io::outline_mask(img, mask, kSafety);
+    mask.fill(0);
+    for (size_t r = 0; r < p_.robots().size(); ++r) {
+      hidden_in_danger_ = cycle.foreground().unobserved;
+      hidden_in_danger_ &= cycle.danger_zone(int(r));
+      splat(hidden_in_danger_, mask);
+    }
+    io::blend_mask(img, mask, kUnobserved, 0.55);
   }
   for (size_t r = 0; r < report.robots.size(); ++r) {
     const RobotReport& rr = report.robots[r];

@@ -1,13 +1,15 @@
 #pragma once
 // Pictures of a run, because people would rather look than read:
 //  - a Fig. 1-style sensor view: the sensor's intensity image with each robot's danger zone
-//    (red), warning zone (orange) and the people's safety zones (green) projected into it,
-//    and the zones' intersections circled;
-//  - a top-down map: static background, robots, observed and unobserved foreground, zones;
+//    (red), warning zone (orange), the safety zones around the people seen (green) and the
+//    unseen space inside a danger zone (purple) projected into it, and contacts circled;
+//  - a top-down map: unobserved space, zones, static scene, robots, people seen, a legend;
 //  - a timeline: each robot's command and separation distance over the run.
 #include <filesystem>
+#include <memory>
 #include <vector>
 
+#include "background/dilation.hpp"
 #include "core/image.hpp"
 #include "runtime/pipeline.hpp"
 
@@ -40,7 +42,8 @@ class Pictures {
   const Pipeline& p_;
   int sensor_;
   BitGrid safety_;
-  BitGrid hidden_in_danger_;  // top view scratch
+  BitGrid hidden_in_danger_, seen_people_;  // scratch
+  std::unique_ptr<background::BallDilator> safety_dilator_;  // safety radius, made on first use
 };
 
 }  // namespace cellguard::runtime
