@@ -24,11 +24,18 @@ if(CELLGUARD_WERROR)
   add_compile_options(-Werror)
 endif()
 if(CELLGUARD_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  # -g1: line tables only (after RelWithDebInfo's -g, so it wins). Sanitizer reports still
+  # name file and line; the full debug info only made the CI build slower.
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined -g1)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# x86-64-v2 (SSE4.2, SSSE3: every x86-64 CPU since 2009) in every build type: the robot's
+# sweep kernels use SSE4.1 intrinsics, and the sanitizer build must compile the same code.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
+  add_compile_options(-march=x86-64-v2)
+endif()
 if(CMAKE_BUILD_TYPE STREQUAL "Release")
-  add_compile_options(-O3 -march=x86-64-v2)
+  add_compile_options(-O3)
 endif()
 
 # The shared data folder (robots, real depth frames) sits beside the repository.
