@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <optional>
 
 #include <tbb/parallel_invoke.h>
 
@@ -124,23 +125,41 @@ void SafetyCycle::step(const CycleInput& in, CycleReport& out) {
 }
 
 void SafetyCycle::run_stages(const CycleInput& in, CycleReport& out, double&) {
-  auto guarded = [&](Stage s, auto&& body) {
-    if (!stages_ok_) return;
+  // Runs one stage, timed; an exception becomes that stage's fault (in `fault`, so two
+  // stages can run side by side without sharing the fault list).
+  auto attempt = [&](Stage s, auto&& body, std::optional<Fault>& fault) {
     StageTimer timer(out.latency_ms, s);
     try {
       hook(s);
       body();
     } catch (const std::exception& e) {
-      faults_.push_back({FaultKind::stage_exception, std::string(to_string(s)), e.what()});
-      stages_ok_ = false;
+      fault = Fault{FaultKind::stage_exception, std::string(to_string(s)), e.what()};
     } catch (...) {
-      faults_.push_back({FaultKind::stage_exception, std::string(to_string(s)), "unknown exception"});
-      stages_ok_ = false;
+      fault = Fault{FaultKind::stage_exception, std::string(to_string(s)), "unknown exception"};
     }
   };
+  auto settle = [&](std::optional<Fault>& fault) {
+    if (!fault) return;
+    faults_.push_back(std::move(*fault));
+    stages_ok_ = false;
+  };
+  auto guarded = [&](Stage s, auto&& body) {
+    if (!stages_ok_) return;
+    std::optional<Fault> fault;
+    attempt(s, body, fault);
+    settle(fault);
+  };
   guarded(Stage::check, [&] { stage_check(in, out); });
-  guarded(Stage::fusion, [&] { stage_fusion(in); });
-  guarded(Stage::robots, [&] { stage_robots(in); });
+  if (stages_ok_) {
+    // Fusion (the sensors' frames) and the robots' zones (their joint states) share no data:
+    // they run side by side, and the robots' sweeps fill the cores that fusion's per-sensor
+    // work leaves idle. Faults are recorded in stage order after both have finished.
+    std::optional<Fault> fusion_fault, robots_fault;
+    tbb::parallel_invoke([&] { attempt(Stage::fusion, [&] { stage_fusion(in); }, fusion_fault); },
+                         [&] { attempt(Stage::robots, [&] { stage_robots(in); }, robots_fault); });
+    settle(fusion_fault);
+    settle(robots_fault);
+  }
   guarded(Stage::background, [&] { stage_background(in, out); });
   if (learning() || out.learning) return;
   guarded(Stage::people, [&] { stage_people(in); });

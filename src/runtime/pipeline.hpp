@@ -65,6 +65,8 @@ class SafetyCycle {
 
   bool learning() const { return !background_.has_value(); }
   const background::BackgroundModel* background() const { return background_ ? &*background_ : nullptr; }
+  // Called before each stage (tests inject faults with it). The fusion and robots stages run
+  // side by side, so the hook may be called from two threads at once for those two.
   void set_stage_hook(StageHook hook) { hook_ = std::move(hook); }
 
   // This cycle's intermediate results, for pictures and evaluation.
