@@ -99,6 +99,7 @@ class SafetyCycle {
   void stage_background(const CycleInput& in, CycleReport& out);
   void stage_people(const CycleInput& in);
   void stage_safety();
+  void warm_up_armed_stages();  // once, when learning ends
   void decide(const CycleInput& in, CycleReport& out);
   void hook(Stage s) {
     if (hook_) hook_(s);
@@ -133,6 +134,7 @@ class SafetyCycle {
   double last_time_s_ = 0.0;
   bool has_last_time_ = false;
   bool stages_ok_ = true;
+  double warm_up_ms_ = 0;  // this cycle's warm_up_armed_stages(), not held against the deadline
   StageHook hook_;
 };
 
