@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <numbers>
+#include <optional>
 #include <set>
 #include <sstream>
 
@@ -282,12 +283,17 @@ AccessFace read_face(const YamlValue& v) {
   return AccessFace::z_max;
 }
 
-void check_voxel_count(const YamlValue& where, const Vec3d& lo, const Vec3d& hi, double voxel) {
-  const Vec3d n = (hi - lo) / voxel;
-  const double count = std::ceil(n.x()) * std::ceil(n.y()) * std::ceil(n.z());
-  if (count > 2.0e8)
-    where.fail(fmt::format("expected at most 200 million voxels, got {:.0f} (grid {:.0f} x {:.0f} x {:.0f})",
-                           count, std::ceil(n.x()), std::ceil(n.y()), std::ceil(n.z())));
+// What is wrong with a voxel size (> 0) for these bounds, or nothing: larger than the cell,
+// or a grid of more than 200 million voxels. Shared by the config and --voxel-size.
+std::optional<std::string> voxel_size_problem(const Vec3d& lo, const Vec3d& hi, double voxel) {
+  const double extent = (hi - lo).minCoeff();
+  if (voxel > extent)
+    return fmt::format("expected a voxel size no larger than the smallest bounds extent ({} m), got {}", extent, voxel);
+  const Vec3d n = ((hi - lo) / voxel).array().ceil();
+  if (n.prod() > 2.0e8)
+    return fmt::format("expected at most 200 million voxels, got {:.0f} (grid {:.0f} x {:.0f} x {:.0f})", n.prod(),
+                       n.x(), n.y(), n.z());
+  return std::nullopt;
 }
 
 }  // namespace
@@ -319,10 +325,7 @@ WorkcellConfig load_workcell_text(std::string_view yaml_text, std::string_view s
   }
   auto voxel = m.required("voxel_size_m");
   c.voxel_size_m = voxel.positive();
-  if (c.voxel_size_m > (c.bounds_max_m - c.bounds_min_m).minCoeff())
-    voxel.fail(fmt::format("expected a voxel size no larger than the smallest bounds extent ({} m), got {}",
-                           (c.bounds_max_m - c.bounds_min_m).minCoeff(), c.voxel_size_m));
-  check_voxel_count(voxel, c.bounds_min_m, c.bounds_max_m, c.voxel_size_m);
+  if (auto problem = voxel_size_problem(c.bounds_min_m, c.bounds_max_m, c.voxel_size_m)) voxel.fail(*problem);
   if (auto x = m.optional("timing")) read_timing(*x, c.timing);
   if (auto x = m.optional("people")) read_people(*x, c.people);
   if (auto x = m.optional("safety")) read_safety(*x, c.safety);
@@ -372,12 +375,8 @@ WorkcellConfig default_workcell() {
 void set_voxel_size(WorkcellConfig& cfg, double voxel_size_m) {
   if (!(voxel_size_m > 0) || !std::isfinite(voxel_size_m))
     throw ConfigError(fmt::format("--voxel-size: expected a number > 0, got {}", voxel_size_m));
-  if (voxel_size_m > (cfg.bounds_max_m - cfg.bounds_min_m).minCoeff())
-    throw ConfigError(fmt::format("--voxel-size: expected at most the smallest bounds extent, got {}", voxel_size_m));
-  const Vec3d n = ((cfg.bounds_max_m - cfg.bounds_min_m) / voxel_size_m).array().ceil();
-  if (n.prod() > 2.0e8)
-    throw ConfigError(fmt::format("--voxel-size: expected at most 200 million voxels, got {:.0f} (grid {:.0f} x {:.0f} x {:.0f})",
-                                  n.prod(), n.x(), n.y(), n.z()));
+  if (auto problem = voxel_size_problem(cfg.bounds_min_m, cfg.bounds_max_m, voxel_size_m))
+    throw ConfigError("--voxel-size: " + *problem);
   cfg.voxel_size_m = voxel_size_m;
   cfg.content_hash = fnv1a64(fmt::format("voxel_size_m={}", voxel_size_m), cfg.content_hash);
 }

@@ -51,6 +51,14 @@ void Pictures::splat(const BitGrid& zone, Image<uint8_t>& mask) const {
   });
 }
 
+// Unobserved foreground inside any robot's danger zone: what holds a robot when nobody is seen.
+const BitGrid& Pictures::unseen_in_danger(const SafetyCycle& cycle) {
+  hidden_in_danger_.clear();
+  for (size_t r = 0; r < p_.robots().size(); ++r) hidden_in_danger_ |= cycle.danger_zone(int(r));
+  hidden_in_danger_ &= cycle.foreground().unobserved;
+  return hidden_in_danger_;
+}
+
 Image<Rgb8> Pictures::sensor_view(const SafetyCycle& cycle, const DepthFrame* frame, const CycleReport& report) {
   const SensorConfig& s = p_.config().sensors[size_t(sensor_)];
   Image<Rgb8> img(s.width_px, s.height_px, Rgb8{40, 40, 40});
@@ -91,11 +99,7 @@ Image<Rgb8> Pictures::sensor_view(const SafetyCycle& cycle, const DepthFrame* fr
     io::blend_mask(img, mask, kSafety, 0.35);
     io::outline_mask(img, mask, kSafety);
     mask.fill(0);
-    for (size_t r = 0; r < p_.robots().size(); ++r) {
-      hidden_in_danger_ = cycle.foreground().unobserved;
-      hidden_in_danger_ &= cycle.danger_zone(int(r));
-      splat(hidden_in_danger_, mask);
-    }
+    splat(unseen_in_danger(cycle), mask);
     io::blend_mask(img, mask, kUnobserved, 0.55);
   }
   for (size_t r = 0; r < report.robots.size(); ++r) {
@@ -137,12 +141,7 @@ Image<Rgb8> Pictures::top_view(const SafetyCycle& cycle, const CycleReport& repo
   if (!cycle.learning()) paint(cycle.foreground().unobserved, kUnobservedPale);
   for (size_t r = 0; r < p_.robots().size(); ++r) paint(cycle.warning_zone(int(r)), kWarningPale);
   for (size_t r = 0; r < p_.robots().size(); ++r) paint(cycle.danger_zone(int(r)), kDangerPale);
-  if (!cycle.learning())
-    for (size_t r = 0; r < p_.robots().size(); ++r) {
-      hidden_in_danger_ = cycle.foreground().unobserved;
-      hidden_in_danger_ &= cycle.danger_zone(int(r));
-      paint(hidden_in_danger_, kUnobserved);
-    }
+  if (!cycle.learning()) paint(unseen_in_danger(cycle), kUnobserved);
   // The static scene from 0.15 m above the floor's own layers up (lower, the floor's noisy
   // hit band would speckle the whole map).
   if (const auto* bg = cycle.background())

@@ -37,6 +37,7 @@ class Pictures {
 
  private:
   void splat(const BitGrid& zone, Image<uint8_t>& mask) const;
+  const BitGrid& unseen_in_danger(const SafetyCycle& cycle);  // into hidden_in_danger_
   bool project(const Vec3d& p_world, Vec2d& uv, double& depth_m) const;
 
   const Pipeline& p_;

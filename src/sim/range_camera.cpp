@@ -16,6 +16,12 @@ namespace {
 constexpr double kTwoPi = 6.283185307179586;
 
 // Offsets of footprint sample j of n (n a square) in the pixel, jittered inside its stratum.
+// The capture time of tap k (of four) in [0, 1] of the exposure: jittered inside its quarter
+// under motion blur (one draw from rng), the exposure's middle without.
+float tap_time(int k, PixelRng& rng, bool motion_blur) {
+  return motion_blur ? float((k + rng.uniform()) / 4.0) : 0.5f;
+}
+
 Vec2d footprint_offset(int j, int side, PixelRng& rng, bool jitter) {
   if (side <= 1) return jitter ? Vec2d(rng.uniform() - 0.5, rng.uniform() - 0.5) : Vec2d::Zero();
   const int cx = j % side, cy = j / side;
@@ -62,15 +68,7 @@ int RangeCamera::footprint_side() const {
 }
 
 RangeCamera::Return RangeCamera::make_return(const Hit& hit, const Vec3d& dir) const {
-  const Material& mat = (*materials_)[hit.material];
-  Return ret;
-  ret.r = hit.distance_m;
-  ret.a = return_amplitude(mat, std::abs(hit.normal_world.dot(dir)), ret.r);
-  ret.phi = kTwoPi * ret.r / sensor_.max_range_m;
-  ret.refl = mat.ir_reflectivity;
-  ret.p = hit.p_world_m;
-  ret.n = hit.normal_world;
-  return ret;
+  return make_return(probe_of(hit), dir);
 }
 
 RangeCamera::Return RangeCamera::make_return(const Probe& probe, const Vec3d& dir) const {
@@ -83,6 +81,13 @@ RangeCamera::Return RangeCamera::make_return(const Probe& probe, const Vec3d& di
   ret.p = probe.p;
   ret.n = probe.n;
   return ret;
+}
+
+RangeCamera::PixelSum RangeCamera::centre_sum(const Probe* taps, const Vec3d& dir) const {
+  PixelSum sum;
+  for (int k = 0; k < 4; ++k)
+    if (taps[k].material >= 0) accumulate(make_return(taps[k], dir), k, sum);
+  return sum;
 }
 
 RangeCamera::Probe RangeCamera::probe_of(const Hit& hit) {
@@ -244,7 +249,7 @@ void RangeCamera::render(const Scene& scene, const Pose3d& T, uint64_t stream, s
         bool any = false;
         Probe* probes = &sc.probes[4 * size_t(px)];
         for (int k = 0; k < 4; ++k) {
-          const float time = art.motion_blur ? float((k + rng.uniform()) / 4.0) : 0.5f;
+          const float time = tap_time(k, rng, art.motion_blur);
           if (scene.intersect_dynamic(org, dir, 0.02, t_dynamic, time, hit, false)) {
             probes[k] = probe_of(hit);
             any = true;
@@ -276,11 +281,7 @@ void RangeCamera::render(const Scene& scene, const Pose3d& T, uint64_t stream, s
         if (flat && !sc.dynamic[size_t(px)]) {
           sum = sc.static_sums[size_t(px)];
         } else if (flat) {
-          const Vec3d dir = R * rays_.ray(u, v, 0, 0);
-          for (int k = 0; k < 4; ++k) {
-            const Probe& p = sc.probes[4 * size_t(px) + size_t(k)];
-            if (p.material >= 0) accumulate(make_return(p, dir), k, sum);
-          }
+          sum = centre_sum(&sc.probes[4 * size_t(px)], R * rays_.ray(u, v, 0, 0));
         } else {
           m_used = m;
           PixelRng rng(stream, uint64_t(px));
@@ -291,7 +292,7 @@ void RangeCamera::render(const Scene& scene, const Pose3d& T, uint64_t stream, s
             const Vec3d d_sensor = rays_.ray(u, v, off.x(), off.y());
             const Vec3d dir = R * d_sensor;
             float time[4];
-            for (int k = 0; k < 4; ++k) time[k] = art.motion_blur ? float((k + rng.uniform()) / 4.0) : 0.5f;
+            for (int k = 0; k < 4; ++k) time[k] = tap_time(k, rng, art.motion_blur);
             // The static scene does not move: one trace serves the four taps; only a ray that
             // may meet a dynamic body is re-traced against them, per tap.
             const bool on_static = scene.intersect_static(org, dir, 0.02, tfar, hit, false);
@@ -331,7 +332,7 @@ void RangeCamera::render_reference(const Scene& scene, const Pose3d& T, uint64_t
         PixelRng rng(stream, uint64_t(px));
         const Vec3d dir = R * rays_.ray(u, v, 0, 0);
         for (int k = 0; k < 4; ++k) {
-          const float time = art.motion_blur ? float((k + rng.uniform()) / 4.0) : 0.5f;
+          const float time = tap_time(k, rng, art.motion_blur);
           sc.probes[4 * size_t(px) + size_t(k)] =
               scene.intersect(org, dir, 0.02, tfar, time, hit, false) ? probe_of(hit) : Probe{};
         }
@@ -350,11 +351,7 @@ void RangeCamera::render_reference(const Scene& scene, const Pose3d& T, uint64_t
         PixelSum sum;
         int m_used = 1;
         if (flat) {
-          const Vec3d dir = R * rays_.ray(u, v, 0, 0);
-          for (int k = 0; k < 4; ++k) {
-            const Probe& p = probe_at(px, k);
-            if (p.material >= 0) accumulate(make_return(p, dir), k, sum);
-          }
+          sum = centre_sum(&sc.probes[4 * size_t(px)], R * rays_.ray(u, v, 0, 0));
         } else {
           m_used = m;
           PixelRng rng(stream, uint64_t(px));
@@ -364,7 +361,7 @@ void RangeCamera::render_reference(const Scene& scene, const Pose3d& T, uint64_t
             const Vec2d off = footprint_offset(j, side, rng, art.mixed_pixels);
             const Vec3d dir = R * rays_.ray(u, v, off.x(), off.y());
             for (int k = 0; k < 4; ++k) {
-              const float time = art.motion_blur ? float((k + rng.uniform()) / 4.0) : 0.5f;
+              const float time = tap_time(k, rng, art.motion_blur);
               if (scene.intersect(org, dir, 0.02, tfar, time, hit, false)) accumulate(make_return(hit, dir), k, sum);
             }
           }

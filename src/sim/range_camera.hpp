@@ -116,6 +116,9 @@ class RangeCamera {
   Return make_return(const Hit& hit, const Vec3d& dir) const;
   Return make_return(const Probe& probe, const Vec3d& dir) const;
   static Probe probe_of(const Hit& hit);
+  // The phase sums of a pixel taken from its centre ray alone: taps[k] is the centre's probe
+  // at tap k (material < 0: no hit), dir the ray's world direction.
+  PixelSum centre_sum(const Probe* taps, const Vec3d& dir) const;
   // Adds a return to tap k.
   void accumulate(const Return& ret, int k, PixelSum& sum) const;
   int footprint_side() const;  // footprint samples per pixel = side * side

@@ -177,14 +177,20 @@ void StereoCamera::render(const Scene& scene, const Pose3d& T, uint64_t stream, 
             if (shadowed_dynamic(to / dist, dist - std::max(0.02, 0.01 * dist), time, R.transpose() * to)) both = 0;
           }
         }
-        if (art.noise) gray += float(art.image_noise * rng.gaussian());
-        s.gray[px] = gray;
-        s.z_true[px] = z;
-        s.period_px[px] = period;
-        s.seen_by_both[px] = both;
+        store_pixel(px, gray, z, period, both, rng, s);
       }
   });
   match(stream, s, out);
+}
+
+// Pass 1's result for one pixel, with the image noise (the pixel's next draw from rng).
+void StereoCamera::store_pixel(size_t px, float gray, float z, float period, uint8_t both, PixelRng& rng,
+                               Scratch& s) const {
+  if (artifacts_.noise) gray += float(artifacts_.image_noise * rng.gaussian());
+  s.gray[px] = gray;
+  s.z_true[px] = z;
+  s.period_px[px] = period;
+  s.seen_by_both[px] = both;
 }
 
 void StereoCamera::render_reference(const Scene& scene, const Pose3d& T, uint64_t stream, Scratch& s,
@@ -227,11 +233,7 @@ void StereoCamera::render_with(const Trace& trace, const Shadowed& shadowed, con
           both = !art.stereo_occlusion ||
                  (o.in_view && !shadowed(org_right, o.to_dir, 0.02, o.shadow_tfar, time, o.p_right));
         }
-        if (art.noise) gray += float(art.image_noise * rng.gaussian());
-        s.gray[px] = gray;
-        s.z_true[px] = z;
-        s.period_px[px] = period;
-        s.seen_by_both[px] = both;
+        store_pixel(px, gray, z, period, both, rng, s);
       }
   });
   match(stream, s, out);

@@ -15,6 +15,7 @@
 #include "sim/artifacts.hpp"
 #include "sim/camera_rays.hpp"
 #include "sim/material.hpp"
+#include "sim/rng.hpp"
 #include "sim/scene.hpp"
 
 namespace cellguard::sim {
@@ -76,6 +77,8 @@ class StereoCamera {
   void prepare_scratch(Scratch& s, DepthFrame& out) const;
   // Integral images and pass 2 (matching), shared by both renderers.
   void match(uint64_t stream, Scratch& s, DepthFrame& out) const;
+  // Pass 1's result for one pixel, with its image noise.
+  void store_pixel(size_t px, float gray, float z, float period, uint8_t both, PixelRng& rng, Scratch& s) const;
   template <class Trace, class Shadowed>
   void render_with(const Trace& trace, const Shadowed& shadowed, const Pose3d& T_world_sensor, uint64_t stream,
                    Scratch& scratch, DepthFrame& out) const;
