@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <numbers>
+
 #include "sensors/floor_band.hpp"
 
 namespace cellguard::app {
@@ -59,6 +61,13 @@ std::string workcell_summary(const WorkcellConfig& cfg) {
     const Vec3d p = r.T_world_base.translation();
     s += fmt::format("    {:<12} {} at ({:.2f}, {:.2f}, {:.2f}), {} tool(s)\n", r.id, r.urdf.string(), p.x(), p.y(),
                      p.z(), r.tools.size());
+  }
+  if (!cfg.fixtures.empty()) {
+    s += fmt::format("  fixtures    {} (declared closed and solid: their inside is background)\n", cfg.fixtures.size());
+    for (const auto& f : cfg.fixtures)
+      s += fmt::format("    {:<12} box {:.2f} x {:.2f} x {:.2f} m at ({:.2f}, {:.2f}, {:.2f}), yaw {:.0f} deg\n", f.id,
+                       f.size_m.x(), f.size_m.y(), f.size_m.z(), f.at_m.x(), f.at_m.y(), f.at_m.z(),
+                       f.yaw_rad * 180.0 / std::numbers::pi);
   }
   return s;
 }

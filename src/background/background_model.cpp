@@ -5,6 +5,7 @@
 
 #include "background/accessibility.hpp"
 #include "background/dilation.hpp"
+#include "background/fixtures.hpp"
 #include "background/support.hpp"
 
 namespace cellguard::background {
@@ -58,6 +59,7 @@ BackgroundLearner::BackgroundLearner(const WorkcellConfig& cfg, LearnOptions opt
       exclusion_margin_m_(cfg.background.robot_exclusion_margin_m),
       floor_layers_(first_foot_layer(cfg.people, cfg.grid())),
       options_(options),
+      fixtures_(fixtures_inside(geometry_, cfg.fixtures)),
       occupied_count_(geometry_, 0),
       free_count_(geometry_, 0) {}
 
@@ -99,6 +101,7 @@ BackgroundModel BackgroundLearner::finish(const BitGrid& robots_moving, const Bi
   BitGrid walls(sensed_occupied);
   walls.and_not(robots_moving);
   walls |= robots_fixed;
+  walls |= fixtures_;
   BitGrid passable(geometry_);
   close_one_voxel_gaps(walls, passable);  // a face voxel the sensors missed does not open a box
   passable.invert();
@@ -111,6 +114,12 @@ BackgroundModel BackgroundLearner::finish(const BitGrid& robots_moving, const Bi
   inaccessible_unknown.and_not(mostly_free);   // ... and not observed free
   inaccessible_unknown.and_not(exclusion);
   inaccessible_unknown.and_not(static_occupied);
+  // A declared fixture's inside is solid: nobody can be there (not even inside the robots'
+  // exclusion zone, which only keeps places a person could later stand out of the background).
+  BitGrid fixtures(fixtures_);
+  fixtures.and_not(robots_moving);
+  fixtures.and_not(static_occupied);
+  inaccessible_unknown |= fixtures;
   return BackgroundModel(std::move(static_occupied), std::move(inaccessible_unknown), access_faces_,
                          config_hash_, frames_, floor_layers_);
 }

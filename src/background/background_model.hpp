@@ -103,6 +103,8 @@ class BackgroundLearner {
   // robots_moving: union of the posed occupancy (with tools) of every robot link that a
   // joint moves, at the learning pose; it is dilated by robot_exclusion_margin_m and never
   // becomes background (a person may later stand where it stood).
+  // Declared fixtures (cfg.fixtures) are solid: they block the accessibility analysis and
+  // their inside is background (inaccessible), whether or not the sensors saw their faces.
   // robots_fixed: the links no joint moves (each robot's base). They are static: voxels
   // seen occupied there may become background, and they block the accessibility analysis
   // (the inside of a closed pedestal under the base is inaccessible).
@@ -119,6 +121,7 @@ class BackgroundLearner {
   double exclusion_margin_m_ = 0.0;
   int floor_layers_ = 0;  // the floor's hit band: a wall for the accessibility analysis
   LearnOptions options_;
+  BitGrid fixtures_;  // declared fixtures' inside (background/fixtures.hpp): walls, background
   Grid<uint16_t> occupied_count_;
   Grid<uint16_t> free_count_;
   int frames_ = 0;

@@ -11,6 +11,7 @@ std::string_view to_string(FaultKind kind) {
     case FaultKind::robot_state: return "robot_state";
     case FaultKind::stage_exception: return "stage_exception";
     case FaultKind::overrun: return "overrun";
+    case FaultKind::fixture_missing: return "fixture_missing";
   }
   return "unknown";
 }

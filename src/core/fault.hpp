@@ -14,6 +14,7 @@ enum class FaultKind {
   robot_state,       // missing, stale or invalid joint state
   stage_exception,   // a stage threw
   overrun,           // the cycle missed its deadline
+  fixture_missing,   // space inside a declared fixture is seen free: it is not where declared
 };
 
 std::string_view to_string(FaultKind kind);

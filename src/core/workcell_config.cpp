@@ -274,6 +274,28 @@ RobotConfig read_robot(YamlValue v, const std::filesystem::path& base_dir) {
   return r;
 }
 
+FixtureConfig read_fixture(YamlValue v, const Vec3d& lo, const Vec3d& hi) {
+  MapReader m(v);
+  FixtureConfig f;
+  f.id = m.required("id").string();
+  auto shape = m.optional("shape");
+  if (shape) shape->one_of({"box"});
+  auto size = m.required("size_m");
+  f.size_m = size.vec3();
+  if (!(f.size_m.array() > 0).all())
+    size.fail(fmt::format("expected three sizes > 0, got [{}, {}, {}]", f.size_m.x(), f.size_m.y(), f.size_m.z()));
+  auto at = m.required("at_m");
+  f.at_m = at.position();
+  if (auto x = m.optional("yaw_deg")) f.yaw_rad = x->number_in(-360.0, 360.0) * std::numbers::pi / 180.0;
+  m.finish();
+  // A fixture wholly outside the monitored volume is a typo (it would seal nothing).
+  const double r = 0.5 * std::hypot(f.size_m.x(), f.size_m.y());
+  const Vec3d a(f.at_m.x() - r, f.at_m.y() - r, f.at_m.z()), b(f.at_m.x() + r, f.at_m.y() + r, f.at_m.z() + f.size_m.z());
+  if ((a.array() >= hi.array()).any() || (b.array() <= lo.array()).any())
+    at.fail("expected a fixture that overlaps the monitored volume (bounds_m), got one wholly outside it");
+  return f;
+}
+
 AccessFace read_face(const YamlValue& v) {
   const std::string s = v.one_of({"x_min", "x_max", "y_min", "y_max", "z_max"});
   if (s == "x_min") return AccessFace::x_min;
@@ -351,6 +373,14 @@ WorkcellConfig load_workcell_text(std::string_view yaml_text, std::string_view s
       c.robots.push_back(read_robot(r, base_dir));
       if (!ids.insert(c.robots.back().id).second)
         r.fail(fmt::format("duplicate robot id '{}'", c.robots.back().id));
+    }
+  }
+  if (auto fixtures = m.optional("fixtures")) {
+    std::set<std::string> ids;
+    for (const auto& f : fixtures->items()) {
+      c.fixtures.push_back(read_fixture(f, c.bounds_min_m, c.bounds_max_m));
+      if (!ids.insert(c.fixtures.back().id).second)
+        f.fail(fmt::format("duplicate fixture id '{}'", c.fixtures.back().id));
     }
   }
   m.finish();

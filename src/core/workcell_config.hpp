@@ -157,6 +157,18 @@ struct BackgroundConfig {
   double absorb_after_s = 60.0;
 };
 
+// Closed, solid static structure the integrator declares (a robot's pedestal, a machine
+// body, a closed stand): nobody can be inside it. Its inside is background from start-up on,
+// even where no sensor sees one of its faces (the accessibility analysis alone cannot seal
+// a box with an unseen face), and every cycle the runtime checks that no space deep inside
+// it is seen free (else the fixture is not where declared: fault, HALT).
+struct FixtureConfig {
+  std::string id;
+  Vec3d size_m = Vec3d::Zero();  // x, y, z extents
+  Vec3d at_m = Vec3d::Zero();    // centre of the bottom face
+  double yaw_rad = 0.0;          // about +z
+};
+
 // Faces of the monitored box through which people can enter.
 enum class AccessFace { x_min, x_max, y_min, y_max, z_max };
 std::string_view to_string(AccessFace f);
@@ -175,6 +187,7 @@ struct WorkcellConfig {
   std::vector<AccessFace> access_faces{AccessFace::x_min, AccessFace::x_max, AccessFace::y_min, AccessFace::y_max};
   std::vector<SensorConfig> sensors;
   std::vector<RobotConfig> robots;
+  std::vector<FixtureConfig> fixtures;
 
   std::string source_name;      // file name used in messages
   std::string source_text;      // the YAML it was loaded from (recordings store it)

@@ -87,6 +87,7 @@ SafetyCycle::SafetyCycle(const Pipeline& pipeline, std::optional<background::Bac
       removal_(pipeline.config()),
       shadows_(pipeline.config()),
       support_(pipeline.grid(), pipeline.config().people, pipeline.config().access_faces),
+      fixtures_(pipeline.config()),
       foreground_(pipeline.grid()),
       tracker_(pipeline.config().people.track_gate_m),
       checker_(pipeline.config()),
@@ -225,6 +226,9 @@ void SafetyCycle::stage_robots(const CycleInput& in) {
 }
 
 void SafetyCycle::stage_background(const CycleInput& in, CycleReport& out) {
+  // A declared fixture whose inside is seen free is not there: its "inside is background"
+  // no longer holds (fixture_missing halts every robot; learning skips the frame).
+  fixtures_.check(free_, faults_);
   if (!background_) {
     out.learning = true;
     // Learn only from complete, healthy cycles: a missing sensor would leave its space

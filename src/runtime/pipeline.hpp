@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "background/background_model.hpp"
+#include "background/fixtures.hpp"
 #include "background/foreground.hpp"
 #include "background/shadow_tracker.hpp"
 #include "background/support.hpp"
@@ -121,6 +122,7 @@ class SafetyCycle {
   background::RobotRemovalMask removal_;
   background::ShadowTracker shadows_;
   background::SupportFilter support_;
+  background::FixtureMonitor fixtures_;
   background::Foreground foreground_;
   people::ComponentBuffers component_buffers_;
   std::vector<people::Component> components_;

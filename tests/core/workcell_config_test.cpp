@@ -163,8 +163,41 @@ INSTANTIATE_TEST_SUITE_P(
                 "workcell.yaml: sensors[0].T_world_sensor.translation_m: expected three coordinates within +-1000 m, "
                 "got [0, 0, 2000000]"},
         BadCase{"bad_bool", std::string(kMinimal) + "fusion: {mixed_pixel_filter: yes please}\n",
-                "workcell.yaml: fusion.mixed_pixel_filter: expected true or false, got yes please"}),
+                "workcell.yaml: fusion.mixed_pixel_filter: expected true or false, got yes please"},
+        // Declared fixtures (session 8)
+        BadCase{"fixture_unknown_key",
+                std::string(kMinimal) + "fixtures:\n  - {id: stand, size_m: [0.3, 0.3, 0.5], at_m: [0, 0, 0], sise_m: 1}\n",
+                "workcell.yaml: fixtures[0].sise_m: unknown key (did you mean 'size_m'?)"},
+        BadCase{"fixture_zero_size",
+                std::string(kMinimal) + "fixtures:\n  - {id: stand, size_m: [0.3, 0, 0.5], at_m: [0, 0, 0]}\n",
+                "workcell.yaml: fixtures[0].size_m: expected three sizes > 0, got [0.3, 0, 0.5]"},
+        BadCase{"fixture_missing_position",
+                std::string(kMinimal) + "fixtures:\n  - {id: stand, size_m: [0.3, 0.3, 0.5]}\n",
+                "workcell.yaml: fixtures[0].at_m: missing required key"},
+        BadCase{"fixture_not_a_box",
+                std::string(kMinimal) + "fixtures:\n  - {id: s, shape: cone, size_m: [0.3, 0.3, 0.5], at_m: [0, 0, 0]}\n",
+                "workcell.yaml: fixtures[0].shape: expected one of 'box', got cone"},
+        BadCase{"fixture_outside_the_volume",
+                std::string(kMinimal) + "fixtures:\n  - {id: stand, size_m: [0.3, 0.3, 0.5], at_m: [5, 0, 0]}\n",
+                "workcell.yaml: fixtures[0].at_m: expected a fixture that overlaps the monitored volume (bounds_m), "
+                "got one wholly outside it"},
+        BadCase{"fixture_duplicate_id",
+                std::string(kMinimal) + "fixtures:\n  - {id: s, size_m: [0.3, 0.3, 0.5], at_m: [0, 0, 0]}\n"
+                                        "  - {id: s, size_m: [0.3, 0.3, 0.5], at_m: [0.5, 0, 0]}\n",
+                "workcell.yaml: fixtures[1]: duplicate fixture id 's'"}),
     [](const ::testing::TestParamInfo<BadCase>& info) { return std::string(info.param.name); });
+
+TEST(WorkcellConfig, FixturesAreRead) {
+  const WorkcellConfig c = load_workcell_text(
+      std::string(kMinimal) + "fixtures:\n  - {id: pedestal, shape: box, size_m: [0.4, 0.5, 0.6], at_m: [0.1, 0.2, 0], yaw_deg: 90}\n",
+      "w.yaml", ".");
+  ASSERT_EQ(c.fixtures.size(), 1u);
+  EXPECT_EQ(c.fixtures[0].id, "pedestal");
+  EXPECT_EQ(c.fixtures[0].size_m, Vec3d(0.4, 0.5, 0.6));
+  EXPECT_EQ(c.fixtures[0].at_m, Vec3d(0.1, 0.2, 0.0));
+  EXPECT_NEAR(c.fixtures[0].yaw_rad, 1.5707963, 1e-6);
+  EXPECT_TRUE(load_workcell_text(kMinimal, "w.yaml", ".").fixtures.empty());
+}
 
 TEST(WorkcellConfig, PathsResolveRelativeToTheConfigFile) {
   const auto dir = std::filesystem::temp_directory_path() / ("cellguard_cfg_test_" + std::to_string(::getpid()));

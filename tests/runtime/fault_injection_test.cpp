@@ -44,9 +44,11 @@ struct FaultRun {
 
 // Runs `cycles` cycles of an empty cell; faults are injected in cycles [from, to).
 FaultRun run_with(const std::string& name, int cycles, int from, int to, std::function<void(CycleInput&)> input_hook,
-                  StageHook stage_hook = {}, double deadline_s = 60.0) {
+                  StageHook stage_hook = {}, double deadline_s = 60.0,
+                  std::function<void(WorkcellConfig&)> config_hook = {}) {
   WorkcellConfig cfg = small_workcell();
   cfg.timing.cycle_deadline_s = deadline_s;
+  if (config_hook) config_hook(cfg);
   // The default scenario's cell (closed pedestal, bins, screen, box) and robot program,
   // with nobody inside and the sensors at quarter resolution.
   sim::Scenario scenario = sim::default_scenario();
@@ -165,4 +167,34 @@ TEST(FaultInjection, Overrun) {
       },
       3.0);  // above a sanitizer build's normal cycle, below the injected stall
   expect_halt_then_recovery(r, kFrom, kTo, "overrun");
+}
+
+// A declared fixture that is not in the cell (moved, removed, or a typo in the config): sensors
+// see free space deep inside it, so "its inside is background" no longer holds. Every robot
+// is held (learning never completes: it skips faulty cycles) and the fault names the fixture.
+// The scene's real closed boxes, declared as fixtures too, raise nothing.
+TEST(FaultInjection, DeclaredFixtureThatIsNotThere) {
+  auto declare = [](bool with_missing) {
+    return [with_missing](WorkcellConfig& cfg) {
+      cfg.fixtures = {{"pedestal", {0.45, 0.45, 0.595}, {0.0, 0.0, 0.0}, 0.0},
+                      {"stand_a", {0.5, 0.4, 0.55}, {0.85, -0.55, 0.0}, 0.0},
+                      {"stand_b", {0.5, 0.4, 0.55}, {0.85, 0.55, 0.0}, 0.0}};
+      if (with_missing) cfg.fixtures.push_back({"cabinet", {0.6, 0.6, 1.0}, {0.3, -1.2, 0.0}, 0.0});
+    };
+  };
+  auto present = run_with("fixtures_present", 20, 0, 0, {}, {}, 60.0, declare(false));
+  for (const auto& e : present.events) EXPECT_NE(e.value("kind", ""), "fixture_missing") << e.dump();
+  auto missing = run_with("fixture_missing", 20, 0, 0, {}, {}, 60.0, declare(true));
+  bool found = false;
+  for (const auto& e : missing.events)
+    if (e.value("type", "") == "fault" && e.value("kind", "") == "fixture_missing") {
+      found = true;
+      EXPECT_EQ(e["source"], "cabinet");
+      EXPECT_NE(e["reason"].get<std::string>().find("not where the workcell config declares it"), std::string::npos);
+    }
+  EXPECT_TRUE(found);
+  // (the hold is reported as "learning the background", which never completes)
+  ASSERT_EQ(missing.result.commands.size(), 20u);
+  for (size_t k = 0; k < missing.result.commands.size(); ++k)
+    EXPECT_EQ(missing.result.commands[k][0], Command::halt) << "cycle " << k;
 }
