@@ -7,7 +7,8 @@
 namespace cellguard::background {
 
 ShadowTracker::ShadowTracker(const WorkcellConfig& cfg)
-    : ShadowTracker(cfg.grid(), ShadowTrackerOptions{cfg.people.max_speed_m_s, cfg.people.min_blob_voxels, true}) {}
+    : ShadowTracker(cfg.grid(), ShadowTrackerOptions{cfg.people.max_speed_m_s, cfg.people.min_blob_voxels, true,
+                                                      kHiddenLayer_m + cfg.safety.robot_margin_m}) {}
 
 ShadowTracker::ShadowTracker(const GridGeometry& geometry, ShadowTrackerOptions options)
     : geometry_(geometry),
@@ -16,10 +17,13 @@ ShadowTracker::ShadowTracker(const GridGeometry& geometry, ShadowTrackerOptions 
       scratch_a_(geometry),
       scratch_b_(geometry),
       seen_(geometry),
+      gate_(geometry),
       raw_(geometry),
       fg_buffers_(geometry),
       shell_dilator_(geometry, geometry.voxel_size_m()) {
   component_.reserve(size_t(std::max(1, options.min_person_voxels)));
+  if (options.hidden_reach_m > 0)
+    gate_vox_ = int(std::ceil(options.hidden_reach_m / geometry.voxel_size_m() - 1e-9)) + 1;
 }
 
 void ShadowTracker::update(const BackgroundModel& model, const BitGrid& occupied, const BitGrid& free,
@@ -37,7 +41,13 @@ void ShadowTracker::update(const BackgroundModel& model, const BitGrid& occupied
     scratch_a_.copy_from(possible_);
     mark_face_layers(model.access_faces(), scratch_a_);  // anyone may be just outside
     dilate_cube(scratch_a_, last_k_, scratch_b_, possible_);
-    possible_ |= raw_.observed;
+    if (gate_vox_ < 0) {
+      possible_ |= raw_.observed;
+    } else {
+      dilate_cube(scratch_a_, last_k_ + gate_vox_, scratch_b_, gate_);
+      gate_ &= raw_.observed;
+      possible_ |= gate_;
+    }
   }
   possible_.and_not(free);
   possible_.and_not(model.background());  // with the floor's hit band

@@ -9,8 +9,10 @@
 //
 //   P_0 = accessible unknown ∪ observed foreground          (first cycle: trust nothing)
 //   P_0 = ∅                      (right after background learning, which needs an empty cell)
-//   P_t = ( cube(P_{t-1} ∪ access-face layers, k_t) ∪ observed foreground_t )
+//   P_t = ( cube(P_{t-1} ∪ access-face layers, k_t)
+//           ∪ (observed foreground_t ∧ cube(P_{t-1} ∪ access-face layers, k_t + gate)) )
 //         ∧ ¬free_t ∧ ¬background ∧ ¬robot_mask_t,            k_t = ceil(v_max dt / voxel)
+//   (the seed gate, gate = ceil(hidden_reach_m / voxel) + 1, is explained at ShadowTrackerOptions)
 //   (background holds the floor's hit band: P never lies there, BackgroundModel::floor_layers())
 //   unobserved foreground_t = P_t ∧ unknown_t
 //
@@ -43,10 +45,29 @@
 
 namespace cellguard::background {
 
+// Seed gate (session 8): observed foreground seeds P only within k + gate voxels (per axis)
+// of P_{t-1} or an access face, gate = ceil(hidden_reach_m / voxel) + 1. Why: an observed
+// voxel far from every possible person cannot be part of a person (they would have had to
+// come from somewhere P did not reach); it is sensor noise, or an object that appeared. Left
+// ungated, such noise beside a surface no sensor ever sees free (the lower skin of a stand's
+// face) seeds P there, and P never leaves it: the robot beside it is slowed or held for ever.
+// Sound because every part of a person is within hidden_reach_m of a part of them that P
+// holds: a part can be hidden from P only in the robot removal mask (people touching the
+// robot, safety.robot_margin_m deep) or in the background's surface layers (a hand against a
+// wall, the floor's hit band), and both are thin. kHiddenLayer_m bounds the surface layers:
+// the learned halo of static occupancy in front of a surface (hit band plus depth noise) is
+// a few centimetres at the default cell's ranges and stays below 0.3 m up to 6 m for the
+// stereo model; a person wholly inside such a layer is invisible to the background model
+// anyway. The observed foreground itself is reported every cycle, gated or not.
+inline constexpr double kHiddenLayer_m = 0.30;
+
 struct ShadowTrackerOptions {
   double max_speed_m_s = 1.6;  // people.max_speed_m_s (ISO 13855)
   int min_person_voxels = 10;  // N_p, people.min_blob_voxels
   bool prune_small_shadows = true;
+  // Farthest a hidden part of a person can be from a part of them that P holds (above);
+  // <= 0: no gate (every observed voxel seeds P, as before session 8).
+  double hidden_reach_m = kHiddenLayer_m + 0.06;
 };
 
 class ShadowTracker {
@@ -79,6 +100,7 @@ class ShadowTracker {
   // The paper's foreground of the last update, without temporal reasoning (diagnostics).
   const Foreground& untracked() const { return raw_; }
   int last_dilation_vox() const { return last_k_; }
+  int seed_gate_vox() const { return gate_vox_; }
   int64_t last_pruned_voxels() const { return last_pruned_; }
 
  private:
@@ -88,8 +110,9 @@ class ShadowTracker {
   ShadowTrackerOptions options_;
   bool initialized_ = false;
   int last_k_ = 0;
+  int gate_vox_ = -1;  // < 0: no seed gate
   int64_t last_pruned_ = 0;
-  BitGrid possible_, scratch_a_, scratch_b_, seen_;
+  BitGrid possible_, scratch_a_, scratch_b_, seen_, gate_;
   Foreground raw_;
   ForegroundBuffers fg_buffers_;
   BallDilator shell_dilator_;

@@ -247,6 +247,42 @@ TEST(ShadowTracker, TinyShadowsTouchingTheRobotArePruned) {
   EXPECT_TRUE(t.tracker.untracked().all.intersects(tiny));
 }
 
+// Seed gate: a speck of observed noise beside a pocket no sensor sees free, far from every
+// possible person, seeds nothing (without the gate it would fill the pocket for good); the
+// same speck next to an access face, where someone may be, does seed.
+TEST(ShadowTracker, ObservedNoiseFarFromEveryPossiblePersonSeedsNothing) {
+  for (bool gated : {true, false}) {
+    for (bool at_face : {false, true}) {
+      Fixture t;
+      ShadowTrackerOptions o{t.cfg.people.max_speed_m_s, t.cfg.people.min_blob_voxels, true,
+                             gated ? kHiddenLayer_m + t.cfg.safety.robot_margin_m : 0.0};
+      t.tracker = ShadowTracker(t.cfg.grid(), o);
+      t.step(t.cell.frame(ArmPose{0.0, true}));
+      t.tracker.assume_empty_cell();
+      // Every face but the floor is an access face in the default cell; (22..28, 45..50) lies
+      // more than 1 m from all of them, x = 3 lies next to x_min.
+      const int x0 = at_face ? 3 : 22;
+      ASSERT_GT(22, t.tracker.last_dilation_vox() + t.tracker.seed_gate_vox());
+      BitGrid pocket(t.cfg.grid()), speck(t.cfg.grid());
+      testing::set_box(pocket, {x0, 45, 3}, {x0 + 5, 50, 8});     // 6 x 6 x 6, never seen free
+      testing::set_box(speck, {x0 + 6, 47, 5}, {x0 + 6, 48, 6});  // 4 voxels beside it, once
+      for (int cycle = 0; cycle < 8; ++cycle) {
+        CellFrame f = t.cell.frame(ArmPose{0.0, true});
+        f.unknown |= pocket;
+        f.free.and_not(pocket);
+        if (cycle == 0) {
+          f.occupied |= speck;
+          f.free.and_not(speck);
+          f.unknown.and_not(speck);
+        }
+        t.step(f);
+      }
+      const bool expect_seeded = !gated || at_face;
+      EXPECT_EQ(t.fg.unobserved.count_and(pocket) > 0, expect_seeded) << "gated " << gated << " at face " << at_face;
+    }
+  }
+}
+
 TEST(ShadowTracker, BadTimeStepResetsToTheConservativeStart) {
   Fixture t;
   t.step(t.cell.frame(ArmPose{0.0, true}));
