@@ -18,7 +18,7 @@ objects:
   - {id: bin_a, shape: bin, size_m: [0.4, 0.3, 0.15], wall_m: 0.01, at_m: [-0.85, 0.38, 0.45], material: plastic_blue}
   - {id: stand_b, shape: box, size_m: [0.3, 0.3, 0.45], at_m: [-0.85, -0.38, 0.0], material: wood}
   - {id: bin_b, shape: bin, size_m: [0.4, 0.3, 0.15], wall_m: 0.01, at_m: [-0.85, -0.38, 0.45], material: plastic_blue}
-  - {id: crate, shape: box, size_m: [0.5, 0.4, 0.6], at_m: [0.95, -1.3, 0.0], material: cardboard}
+  - {id: crate, shape: box, size_m: [0.5, 0.4, 0.6], at_m: [-1.25, 1.3, 0.0], material: cardboard}
 robots:
   - robot: ur5e
     speed_fraction: 0.5
