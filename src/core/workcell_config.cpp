@@ -282,8 +282,9 @@ FixtureConfig read_fixture(YamlValue v, const Vec3d& lo, const Vec3d& hi) {
   if (shape) shape->one_of({"box"});
   auto size = m.required("size_m");
   f.size_m = size.vec3();
-  if (!(f.size_m.array() > 0).all())
-    size.fail(fmt::format("expected three sizes > 0, got [{}, {}, {}]", f.size_m.x(), f.size_m.y(), f.size_m.z()));
+  if (!(f.size_m.array() > 0).all() || !(f.size_m.array() <= kMaxCoordinate_m).all())
+    size.fail(fmt::format("expected three sizes > 0 and <= {} m, got [{}, {}, {}]", kMaxCoordinate_m, f.size_m.x(),
+                          f.size_m.y(), f.size_m.z()));
   auto at = m.required("at_m");
   f.at_m = at.position();
   if (auto x = m.optional("yaw_deg")) f.yaw_rad = x->number_in(-360.0, 360.0) * std::numbers::pi / 180.0;
