@@ -1,5 +1,6 @@
 #include "background/dilation.hpp"
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 
@@ -11,6 +12,7 @@
 namespace cellguard::background {
 
 using internal::dilate_row_x;
+using internal::for_each_dilation_step;
 using internal::row_any;
 
 namespace {
@@ -107,8 +109,10 @@ void dilate_cube(const BitGrid& src, int k, BitGrid& tmp, BitGrid& out) {
     out.copy_from(src);
     return;
   }
-  // x: per row, into out; then y: out -> tmp, OR over the window [y-k, y+k] inside each
-  // z-slice (both within a layer).
+  // Each axis as a few steps "x | x shifted by +-s" (internal::for_each_dilation_step: the
+  // shifts add up to k, ~log2 k steps instead of 2k + 1 row ORs per row; at 2 cm the shadow
+  // tracker's seed gate dilates by 23). x: per row, into out. y: within each z-slice,
+  // ping-ponging between out and tmp, ending in tmp. z: whole layers, tmp and out, ending in out.
   for_layers(g, W, [&](int z0, int z1) {
     for (int z = z0; z < z1; ++z) {
       for (int y = 0; y < ny; ++y) {
@@ -117,28 +121,38 @@ void dilate_cube(const BitGrid& src, int k, BitGrid& tmp, BitGrid& out) {
         if (row_any(s, W)) dilate_row_x(o, s, W, k, last_mask);
         else for (int w = 0; w < W; ++w) o[w] = 0;
       }
-      for (int y = 0; y < ny; ++y) {
-        uint64_t* t = tmp.row(y, z);
-        for (int w = 0; w < W; ++w) t[w] = 0;
-        for (int yy = std::max(0, y - k); yy <= std::min(ny - 1, y + k); ++yy) {
-          const uint64_t* o = out.row(yy, z);
-          for (int w = 0; w < W; ++w) t[w] |= o[w];
+      BitGrid* from = &out;
+      BitGrid* to = &tmp;
+      for_each_dilation_step(k, [&](int sh) {
+        for (int y = 0; y < ny; ++y) {
+          uint64_t* t = to->row(y, z);
+          const uint64_t* c = from->row(y, z);
+          const uint64_t* lo = y - sh >= 0 ? from->row(y - sh, z) : nullptr;
+          const uint64_t* hi = y + sh < ny ? from->row(y + sh, z) : nullptr;
+          for (int w = 0; w < W; ++w) t[w] = c[w] | (lo ? lo[w] : 0) | (hi ? hi[w] : 0);
         }
-      }
+        std::swap(from, to);
+      });
+      if (from != &tmp)  // an even number of steps: the result is in out
+        for (int y = 0; y < ny; ++y) std::copy_n(out.row(y, z), W, tmp.row(y, z));
     }
   });
-  // z: tmp -> out.
-  for_layers(g, W, [&](int z0, int z1) {
-    for (int z = z0; z < z1; ++z)
-      for (int y = 0; y < ny; ++y) {
-        uint64_t* o = out.row(y, z);
-        for (int w = 0; w < W; ++w) o[w] = 0;
-        for (int zz = std::max(0, z - k); zz <= std::min(nz - 1, z + k); ++zz) {
-          const uint64_t* t = tmp.row(y, zz);
-          for (int w = 0; w < W; ++w) o[w] |= t[w];
+  BitGrid* from = &tmp;
+  BitGrid* to = &out;
+  for_each_dilation_step(k, [&](int sh) {
+    for_layers(g, W, [&](int z0, int z1) {
+      for (int z = z0; z < z1; ++z)
+        for (int y = 0; y < ny; ++y) {
+          uint64_t* o = to->row(y, z);
+          const uint64_t* c = from->row(y, z);
+          const uint64_t* lo = z - sh >= 0 ? from->row(y, z - sh) : nullptr;
+          const uint64_t* hi = z + sh < nz ? from->row(y, z + sh) : nullptr;
+          for (int w = 0; w < W; ++w) o[w] = c[w] | (lo ? lo[w] : 0) | (hi ? hi[w] : 0);
         }
-      }
+    });
+    std::swap(from, to);
   });
+  if (from != &out) out.copy_from(tmp);
 }
 
 void dilate_cube_reference(const BitGrid& src, int k, BitGrid& out) {

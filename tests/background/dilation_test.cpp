@@ -48,7 +48,9 @@ TEST(DilateCube, MatchesReferenceOnRandomGrids) {
     const int nx = nxs[iter % 5];
     const GridGeometry g(Vec3d::Zero(), Vec3d(nx, 10 + iter % 4, 6 + iter % 5) * 0.05, 0.05);
     const BitGrid src = testing::random_grid(g, 0.001 + 0.01 * double(iter % 4), rng);
-    const int k = iter % 6;
+    // 0..5, and the large dilations the shadow tracker's seed gate uses (9 + 2 at 5 cm,
+    // 19 + 4 at 2 cm), which run as a few doubling steps per axis.
+    const int k = iter < 60 ? iter % 6 : 6 + (iter * 7) % 20;
     BitGrid fast(g), tmp(g), ref;
     dilate_cube(src, k, tmp, fast);
     dilate_cube_reference(src, k, ref);

@@ -1,6 +1,7 @@
 #pragma once
 // Word-level helpers on one x-row of a BitGrid (words_per_row 64-bit words, bit i of
 // word w is voxel x = 64 w + i, padding bits zero). Not part of the module's API.
+#include <algorithm>
 #include <cstdint>
 
 namespace cellguard::background::internal {
@@ -68,13 +69,37 @@ inline void or_shifted_down(uint64_t* out, const uint64_t* src, int words, int s
   }
 }
 
+// Dilating by k along one axis as a few steps "x | x shifted by +-s": each step widens the
+// window [-A, A] to [-A-s, A+s], so about log2(k) + 1 steps instead of k. s <= A + 1 keeps it
+// exact at the grid's ends, where what a step shifts out is lost: a point p within A + s of
+// a source x is then within A of p - s (or p itself), which lies between x and p, inside the
+// grid. Calls f(s) for each step's shift; the shifts add up to k.
+template <class F>
+inline void for_each_dilation_step(int k, F&& f) {
+  for (int a = 0; a < k;) {
+    const int s = std::min(a + 1, k - a);
+    f(s);
+    a += s;
+  }
+}
+
 // out = src dilated by k voxels along x (both directions). out must not alias src.
 inline void dilate_row_x(uint64_t* out, const uint64_t* src, int words, int k, uint64_t last_mask) {
   for (int w = 0; w < words; ++w) out[w] = src[w];
-  for (int s = 1; s <= k; ++s) {
-    or_shifted_up(out, src, words, s, last_mask);
-    or_shifted_down(out, src, words, s);
+  constexpr int kStackWords = 64;  // rows up to 4096 voxels: doubling steps on a stack copy
+  if (k <= 2 || words > kStackWords) {
+    for (int s = 1; s <= k; ++s) {
+      or_shifted_up(out, src, words, s, last_mask);
+      or_shifted_down(out, src, words, s);
+    }
+    return;
   }
+  uint64_t prev[kStackWords];
+  for_each_dilation_step(k, [&](int s) {
+    for (int w = 0; w < words; ++w) prev[w] = out[w];
+    or_shifted_up(out, prev, words, s, last_mask);
+    or_shifted_down(out, prev, words, s);
+  });
 }
 
 inline bool row_any(const uint64_t* r, int words) {
