@@ -4,8 +4,9 @@
 # What it took (docs/placement.md, "Session 8: a cell in which the robot runs"):
 # - 18 sensors: the 8 of compact_cell/workcell_8.yaml, 4 overhead, 4 mid-wall, and 2 on the
 #   west fence looking east across the upper cell towards the open face;
-# - every sensor mounted 0.6 m above the monitored volume (2.6 m), so that rays cross its top
-#   layers; active stereo (projector_range_m) so that plain floors return depth;
+# - all but those two mounted 0.6 m above the monitored volume (2.6 m), so that rays cross its
+#   top layers (the two fence sensors sit at 1.95 m); active stereo (projector_range_m) so that
+#   plain floors return depth;
 # - the pedestal, the bins' stands and the crate declared as fixtures (below): the lower parts
 #   of their faces are seen at grazing angles or not at all, and one unseen face would open
 #   their inside to the accessibility analysis.
