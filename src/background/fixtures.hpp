@@ -45,7 +45,7 @@ class FixtureMonitor {
  private:
   struct Checked {
     std::string id;
-    std::vector<int64_t> voxels;  // linear indices, at least one voxel deep inside
+    std::vector<Vec3i> voxels;  // at least one voxel deep inside
   };
   GridGeometry geometry_;
   std::vector<Checked> fixtures_;

@@ -111,8 +111,7 @@ void SafetyCycle::step(const CycleInput& in, CycleReport& out) {
   faults_.clear();
   stages_ok_ = true;
   warm_up_ms_ = 0;
-  double armed_ms = 0;
-  run_stages(in, out, armed_ms);
+  run_stages(in, out);
   const double elapsed_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() - warm_up_ms_;
   if (elapsed_ms > cfg_.timing.cycle_deadline_s * 1000.0)
@@ -127,7 +126,7 @@ void SafetyCycle::step(const CycleInput& in, CycleReport& out) {
   has_last_time_ = true;
 }
 
-void SafetyCycle::run_stages(const CycleInput& in, CycleReport& out, double&) {
+void SafetyCycle::run_stages(const CycleInput& in, CycleReport& out) {
   // Runs one stage, timed; an exception becomes that stage's fault (in `fault`, so two
   // stages can run side by side without sharing the fault list).
   auto attempt = [&](Stage s, auto&& body, std::optional<Fault>& fault) {

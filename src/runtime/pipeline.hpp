@@ -93,7 +93,7 @@ class SafetyCycle {
     bool valid = false;
     safety::RobotMotionTerms motion;
   };
-  void run_stages(const CycleInput& in, CycleReport& out, double& armed_ms);
+  void run_stages(const CycleInput& in, CycleReport& out);
   void stage_check(const CycleInput& in, CycleReport& out);
   void stage_fusion(const CycleInput& in);
   void stage_robots(const CycleInput& in);

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <string>
 
 #include "core/config_error.hpp"
@@ -31,6 +32,13 @@ std::string replace(std::string s, const std::string& from, const std::string& t
   const auto pos = s.find(from);
   EXPECT_NE(pos, std::string::npos) << from;
   if (pos != std::string::npos) s.replace(pos, from.size(), to);
+  return s;
+}
+
+// The minimal config with a `fixtures:` list of these entries (one per line).
+std::string with_fixtures(std::initializer_list<const char*> entries) {
+  std::string s = std::string(kMinimal) + "fixtures:\n";
+  for (const char* e : entries) s += std::string("  - ") + e + "\n";
   return s;
 }
 
@@ -166,33 +174,33 @@ INSTANTIATE_TEST_SUITE_P(
                 "workcell.yaml: fusion.mixed_pixel_filter: expected true or false, got yes please"},
         // Declared fixtures (session 8)
         BadCase{"fixture_unknown_key",
-                std::string(kMinimal) + "fixtures:\n  - {id: stand, size_m: [0.3, 0.3, 0.5], at_m: [0, 0, 0], sise_m: 1}\n",
+                with_fixtures({"{id: stand, size_m: [0.3, 0.3, 0.5], at_m: [0, 0, 0], sise_m: 1}"}),
                 "workcell.yaml: fixtures[0].sise_m: unknown key (did you mean 'size_m'?)"},
         BadCase{"fixture_zero_size",
-                std::string(kMinimal) + "fixtures:\n  - {id: stand, size_m: [0.3, 0, 0.5], at_m: [0, 0, 0]}\n",
+                with_fixtures({"{id: stand, size_m: [0.3, 0, 0.5], at_m: [0, 0, 0]}"}),
                 "workcell.yaml: fixtures[0].size_m: expected three sizes > 0 and <= 1000 m, got [0.3, 0, 0.5]"},
         BadCase{"fixture_huge_size",
-                std::string(kMinimal) + "fixtures:\n  - {id: stand, size_m: [1e308, 0.3, 0.5], at_m: [0, 0, 0]}\n",
+                with_fixtures({"{id: stand, size_m: [1e308, 0.3, 0.5], at_m: [0, 0, 0]}"}),
                 "workcell.yaml: fixtures[0].size_m: expected three sizes > 0 and <= 1000 m, got [1e+308, 0.3, 0.5]"},
         BadCase{"fixture_missing_position",
-                std::string(kMinimal) + "fixtures:\n  - {id: stand, size_m: [0.3, 0.3, 0.5]}\n",
+                with_fixtures({"{id: stand, size_m: [0.3, 0.3, 0.5]}"}),
                 "workcell.yaml: fixtures[0].at_m: missing required key"},
         BadCase{"fixture_not_a_box",
-                std::string(kMinimal) + "fixtures:\n  - {id: s, shape: cone, size_m: [0.3, 0.3, 0.5], at_m: [0, 0, 0]}\n",
+                with_fixtures({"{id: s, shape: cone, size_m: [0.3, 0.3, 0.5], at_m: [0, 0, 0]}"}),
                 "workcell.yaml: fixtures[0].shape: expected one of 'box', got cone"},
         BadCase{"fixture_outside_the_volume",
-                std::string(kMinimal) + "fixtures:\n  - {id: stand, size_m: [0.3, 0.3, 0.5], at_m: [5, 0, 0]}\n",
+                with_fixtures({"{id: stand, size_m: [0.3, 0.3, 0.5], at_m: [5, 0, 0]}"}),
                 "workcell.yaml: fixtures[0].at_m: expected a fixture that overlaps the monitored volume (bounds_m), "
                 "got one wholly outside it"},
         BadCase{"fixture_duplicate_id",
-                std::string(kMinimal) + "fixtures:\n  - {id: s, size_m: [0.3, 0.3, 0.5], at_m: [0, 0, 0]}\n"
-                                        "  - {id: s, size_m: [0.3, 0.3, 0.5], at_m: [0.5, 0, 0]}\n",
+                with_fixtures({"{id: s, size_m: [0.3, 0.3, 0.5], at_m: [0, 0, 0]}",
+                               "{id: s, size_m: [0.3, 0.3, 0.5], at_m: [0.5, 0, 0]}"}),
                 "workcell.yaml: fixtures[1]: duplicate fixture id 's'"}),
     [](const ::testing::TestParamInfo<BadCase>& info) { return std::string(info.param.name); });
 
 TEST(WorkcellConfig, FixturesAreRead) {
   const WorkcellConfig c = load_workcell_text(
-      std::string(kMinimal) + "fixtures:\n  - {id: pedestal, shape: box, size_m: [0.4, 0.5, 0.6], at_m: [0.1, 0.2, 0], yaw_deg: 90}\n",
+      with_fixtures({"{id: pedestal, shape: box, size_m: [0.4, 0.5, 0.6], at_m: [0.1, 0.2, 0], yaw_deg: 90}"}),
       "w.yaml", ".");
   ASSERT_EQ(c.fixtures.size(), 1u);
   EXPECT_EQ(c.fixtures[0].id, "pedestal");
