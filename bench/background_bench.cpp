@@ -36,7 +36,7 @@ struct Scene {
 // Simulates the default scenario without its worker (the robot working alone, the worst
 // case for self-occlusion) at the given voxel size.
 std::unique_ptr<Scene> make_scene(double voxel_m) {
-  sim::Scenario sc = sim::default_scenario();
+  sim::Scenario sc = sim::testbed_scenario();
   sc.people.clear();
   set_voxel_size(sc.workcell, voxel_m);
   auto scene = std::make_unique<Scene>();

@@ -12,7 +12,7 @@ namespace {
 struct Fixture {
   WorkcellConfig cfg;
   fusion_bench::FrameSet frames;
-  explicit Fixture(double voxel_m) : cfg(default_workcell()) {
+  explicit Fixture(double voxel_m) : cfg(testbed_workcell()) {
     set_voxel_size(cfg, voxel_m);
     frames = fusion_bench::synthetic_frames(cfg);
     frames.ptrs.clear();

@@ -47,7 +47,7 @@ struct Scene {
   WorkcellConfig cfg;
   GridGeometry g;
   BitGrid foreground, observed, danger, warning;
-  explicit Scene(double voxel_m, double person_distance_m) : cfg(default_workcell()) {
+  explicit Scene(double voxel_m, double person_distance_m) : cfg(testbed_workcell()) {
     set_voxel_size(cfg, voxel_m);
     g = cfg.grid();
     foreground = observed = danger = warning = BitGrid(g);

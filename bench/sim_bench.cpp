@@ -14,13 +14,13 @@ using cellguard::DepthFrame;
 using namespace cellguard::sim;
 
 Simulator& default_sim() {
-  static std::unique_ptr<Simulator> sim = std::make_unique<Simulator>(default_scenario(), SimulatorOptions{false, false});
+  static std::unique_ptr<Simulator> sim = std::make_unique<Simulator>(testbed_scenario(), SimulatorOptions{false, false});
   return *sim;
 }
 // The same with the cameras' simple reference kernels (the speed-up's baseline, same run).
 Simulator& reference_sim() {
   static std::unique_ptr<Simulator> sim = std::make_unique<Simulator>(
-      default_scenario(), SimulatorOptions{.ground_truth = false, .truth_images = false, .reference_kernels = true});
+      testbed_scenario(), SimulatorOptions{.ground_truth = false, .truth_images = false, .reference_kernels = true});
   return *sim;
 }
 
@@ -55,7 +55,7 @@ BENCHMARK(BM_ReferenceStereoFrame)->Unit(benchmark::kMillisecond)->UseRealTime()
 
 // One FrameSource cycle (renders only the frames that are new at the cycle time).
 void BM_SimulatorCycle(benchmark::State& state) {
-  Simulator sim(default_scenario(), SimulatorOptions{false, false});
+  Simulator sim(testbed_scenario(), SimulatorOptions{false, false});
   cellguard::CycleInput in;
   for (auto _ : state) {
     if (!sim.next(in)) state.SkipWithError("scenario ended");

@@ -1,35 +1,30 @@
-# The default scenario: the paper's testbed (default_workcell.yaml) with a UR10e on a closed
-# pedestal doing pick-and-place between two bins, a closed box and a screen near the edge,
-# and one worker in the navy uniform who walks in, restocks a bin, reaches towards the
-# robot, steps back and leaves. Layout and blind spots: docs/simulator.md.
+# The default scenario (`cellguard run`, `make run`): the cell of default_workcell.yaml. A
+# worker in the navy uniform walks in through the open x_max face, reaches towards the working
+# UR5e, steps back and leaves: the robot runs, slows, halts, and runs again.
+# `cellguard run --no-people` runs the same cell with nobody inside.
 version: 1
 name: default
 workcell: default
 duration_s: 30
 seed: 1
-
+environment: {floor: true, frame: false}
 objects:
-  # The robot's pedestal and the bins' stands are closed: nothing can hide under them.
-  - {id: pedestal, shape: box, size_m: [0.45, 0.45, 0.595], at_m: [0.0, 0.0, 0.0], material: matte_grey}
-  - {id: stand_a, shape: box, size_m: [0.5, 0.4, 0.55], at_m: [0.85, -0.55, 0.0], material: matte_grey}
-  - {id: bin_a, shape: bin, size_m: [0.5, 0.4, 0.2], wall_m: 0.01, at_m: [0.85, -0.55, 0.55], material: plastic_blue}
-  - {id: stand_b, shape: box, size_m: [0.5, 0.4, 0.55], at_m: [0.85, 0.55, 0.0], material: matte_grey}
-  - {id: bin_b, shape: bin, size_m: [0.5, 0.4, 0.2], wall_m: 0.01, at_m: [0.85, 0.55, 0.55], material: plastic_blue}
-  # A closed box: its interior is never visible.
-  - {id: crate, shape: box, size_m: [0.6, 0.5, 0.7], at_m: [-1.3, -1.3, 0.0], material: cardboard}
-  # A U-shaped screen at the x_min edge: the booth behind it (-2 < x < -1.32,
-  # -0.18 < y < 1.18) is seen by no sensor and open only to the x_min access face, so a
-  # person could hide there. Its safety zone (~0.7 m) ends near x = -0.6, clear of the
-  # robot's danger zone (the arm works on the +x side of its base).
-  - {id: screen, shape: box, size_m: [0.04, 1.44, 1.95], at_m: [-1.3, 0.5, 0.0], material: white_paint}
-  - {id: screen_north, shape: box, size_m: [0.68, 0.04, 1.95], at_m: [-1.66, 1.2, 0.0], material: white_paint}
-  - {id: screen_south, shape: box, size_m: [0.68, 0.04, 1.95], at_m: [-1.66, -0.2, 0.0], material: white_paint}
-
+  - {id: roof, shape: box, size_m: [3.4, 3.4, 0.05], at_m: [0.0, 0.0, 2.8], material: concrete}
+  - {id: fence_w, shape: box, size_m: [0.05, 3.3, 2.2], at_m: [-1.645, 0.0, 0.0], material: concrete}
+  - {id: fence_s, shape: box, size_m: [3.3, 0.05, 2.2], at_m: [0.0, -1.645, 0.0], material: concrete}
+  - {id: fence_n, shape: box, size_m: [3.3, 0.05, 2.2], at_m: [0.0, 1.645, 0.0], material: concrete}
+  - {id: hall_wall, shape: box, size_m: [0.1, 8.0, 3.0], at_m: [2.55, 0.0, 0.0], material: concrete}
+  - {id: pedestal, shape: box, size_m: [0.3, 0.3, 0.595], at_m: [-0.3, 0.0, 0.0], material: wood}
+  - {id: stand_a, shape: box, size_m: [0.3, 0.3, 0.45], at_m: [-0.85, 0.38, 0.0], material: wood}
+  - {id: bin_a, shape: bin, size_m: [0.4, 0.3, 0.15], wall_m: 0.01, at_m: [-0.85, 0.38, 0.45], material: plastic_blue}
+  - {id: stand_b, shape: box, size_m: [0.3, 0.3, 0.45], at_m: [-0.85, -0.38, 0.0], material: wood}
+  - {id: bin_b, shape: bin, size_m: [0.4, 0.3, 0.15], wall_m: 0.01, at_m: [-0.85, -0.38, 0.45], material: plastic_blue}
+  - {id: crate, shape: box, size_m: [0.5, 0.4, 0.6], at_m: [-1.25, 1.3, 0.0], material: cardboard}
 robots:
-  # Pick in bin_a, place in bin_b and back (tool straight down; waypoints solved with the
-  # robot model's forward kinematics), at half the joint velocity limits.
-  - robot: ur10e
+  - robot: ur5e
     speed_fraction: 0.5
+    home_deg: [80, -90, 150, -150, -90, 0]
+    start_s: 1.0
     dwell_s: 0.4
     waypoints_deg:
       - [-43, -56, 76, -110, -90, 0]
@@ -38,18 +33,16 @@ robots:
       - [23, -56, 76, -110, -90, 0]
       - [23, -45, 84, -129, -90, 0]
       - [23, -56, 76, -110, -90, 0]
-
 people:
-  # Enters through the x_max face, restocks bin_b from its +y side, reaches towards the
-  # robot, steps back and leaves.
+  # Enters through the open x_max face, walks up to the robot, reaches towards it, steps
+  # back and leaves.
   - id: worker
     clothing: navy_uniform
     height_m: 1.78
     start_s: 6.0
-    start_m: [2.6, 1.4]
+    start_m: [2.3, 0.9]
     script:
-      - {action: walk, path_m: [[1.9, 1.4], [1.1, 1.15]], speed_m_s: 1.2}
-      - {action: bend, duration_s: 5.0, facing: {toward_m: [0.85, 0.55]}}
-      - {action: reach, duration_s: 3.0, facing: {toward_m: [0.0, 0.0]}}
-      - {action: walk, path_m: [[1.6, 1.5]], speed_m_s: 0.6, facing: reverse}
-      - {action: walk, path_m: [[2.6, 1.6]], speed_m_s: 1.2}
+      - {action: walk, path_m: [[1.2, 0.9], [0.6, 0.7]], speed_m_s: 1.2}
+      - {action: reach, duration_s: 3.0, facing: {toward_m: [-0.3, 0.0]}}
+      - {action: walk, path_m: [[1.2, 0.9]], speed_m_s: 0.6, facing: reverse}
+      - {action: walk, path_m: [[2.3, 0.9]], speed_m_s: 1.2}

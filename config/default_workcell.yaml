@@ -1,13 +1,23 @@
-# The paper's testbed: a 4 m x 4 m x 2 m sensor frame, two range cameras and two stereo
-# cameras in the four top corners looking down at the centre, one UR10e on a closed pedestal.
-# Units are in the key names. `cellguard config dump` prints this file.
+# The default workcell (session 9; designed in session 8 as examples/runnable_cell): the first
+# layout in which the robot runs with nobody inside. A 3 m x 3 m x 2 m cell (the compact cell
+# of session 7) with a UR5e, fenced on three sides, people only through x_max, a hall wall 1 m
+# beyond that face and a light roof at 2.8 m.
+# What it took (docs/placement.md, "Session 8: a cell in which the robot runs"):
+# - 18 sensors: the 8 of compact_cell/workcell_8.yaml, 4 overhead, 4 mid-wall, and 2 on the
+#   west fence looking east across the upper cell towards the open face;
+# - all but those two mounted 0.6 m above the monitored volume (2.6 m), so that rays cross its
+#   top layers (the two fence sensors sit at 1.95 m); active stereo (projector_range_m) so that
+#   plain floors return depth;
+# - the pedestal, the bins' stands and the crate declared as fixtures (below): the lower parts
+#   of their faces are seen at grazing angles or not at all, and one unseen face would open
+#   their inside to the accessibility analysis.
+# The paper's four-sensor testbed is testbed_workcell.yaml. Measured: `cellguard run` and
+# `cellguard run --no-people` (the figures are in README.md and docs/placement.md).
 version: 1
-name: paper-testbed
-# Known limitation (docs/placement.md, docs/runtime.md): with corner sensors at 1.98 m, rays
-# through the upper part of the cell end out of range, so much of it stays unknown.
+name: default
 bounds_m:
-  min: [-2.0, -2.0, 0.0]
-  max: [2.0, 2.0, 2.0]
+  min: [-1.5, -1.5, 0.0]
+  max: [1.5, 1.5, 2.0]
 voxel_size_m: 0.05
 
 timing:
@@ -22,11 +32,16 @@ people:
   max_speed_m_s: 1.6           # ISO 13855 approach speed
   min_blob_voxels: 10          # N_p of the paper
   connectivity: 26
-  intrusion_allowance_m: 0.4   # C of ISO 13855: limbs swing faster than the body (cellguard eval zones: the running human model reaches up to 0.37 m beyond v·Δt)
+  intrusion_allowance_m: 0.4
   measurement_uncertainty_m: 0.05   # Z_d of ISO/TS 15066
   track_gate_m: 0.8
   foot_height_m: 0.3           # people stand on the floor ...
-  floor_clearance_m: 0.1       # ... above the floor's own hit band
+  # ... above the floor's own hit band (0.08 m here) and the layer above it: that layer
+  # (0.10-0.15 m) flickers between free and unknown along the fences, and possibly-a-person
+  # space crept along it from the open face (a 0.55 s false halt at 27.65 s of the empty run
+  # with 0.1). Sound: a person lying flat is at least 0.18 m thick, so everyone has a part
+  # above 0.15 m, where they are seen or possibly a person.
+  floor_clearance_m: 0.15
   max_reach_m: 1.2             # ... and reach at most this far from their feet
   max_body_path_m: 2.5         # foot to fingertip through the body (raised arm)
   min_leg_diameter_m: 0.08     # every leg or shoe below foot_height_m is at least this thick
@@ -55,18 +70,14 @@ background:
   robot_exclusion_margin_m: 0.1
   allow_absorb: false
 
-access_faces: [x_min, x_max, y_min, y_max]
+access_faces: [x_max]
 
-# Plausibility bounds (a value outside is refused as a typo): images at most 16384 px a side,
-# focal lengths giving a 1-179 degree field of view, principal point within one image size of
-# the image, frame_rate_hz 0.1-1000, phase_s and exposure_s within one frame period,
-# range_m.max at most 100 m, every coordinate within 1000 m of the origin.
 sensors:
   - id: range_ne
     modality: range
     resolution: {width_px: 176, height_px: 144}
     intrinsics: {fx: 220.0, fy: 231.0, cx: 87.5, cy: 71.5}
-    T_world_sensor: {position_m: [1.95, 1.95, 1.98], look_at_m: [0.0, 0.0, 0.5]}
+    T_world_sensor: {position_m: [1.400, 1.400, 2.600], look_at_m: [0.000, 0.000, 0.300]}
     frame_rate_hz: 30
     phase_s: 0.0
     range_m: {min: 0.1, max: 5.0}
@@ -75,7 +86,7 @@ sensors:
     modality: range
     resolution: {width_px: 176, height_px: 144}
     intrinsics: {fx: 220.0, fy: 231.0, cx: 87.5, cy: 71.5}
-    T_world_sensor: {position_m: [-1.95, -1.95, 1.98], look_at_m: [0.0, 0.0, 0.5]}
+    T_world_sensor: {position_m: [-1.400, -1.400, 2.600], look_at_m: [0.000, 0.000, 0.300]}
     frame_rate_hz: 30
     phase_s: 0.011
     range_m: {min: 0.1, max: 5.0}
@@ -84,26 +95,159 @@ sensors:
     modality: stereo
     resolution: {width_px: 512, height_px: 320}
     intrinsics: {fx: 426.0, fy: 386.0, cx: 255.5, cy: 159.5}
-    T_world_sensor: {position_m: [-1.95, 1.95, 1.98], look_at_m: [0.0, 0.0, 0.5]}
+    T_world_sensor: {position_m: [-1.400, 1.400, 2.600], look_at_m: [0.000, 0.000, 0.950]}
     frame_rate_hz: 30
     phase_s: 0.005
     range_m: {min: 0.5, max: 6.0}
-    stereo: {baseline_m: 0.22, disparity_sigma_px: 0.15, exposure_s: 0.002, min_texture: 0.08}
+    stereo: {baseline_m: 0.22, disparity_sigma_px: 0.15, exposure_s: 0.002, min_texture: 0.08, projector_range_m: 5.0}
   - id: stereo_se
     modality: stereo
     resolution: {width_px: 512, height_px: 320}
     intrinsics: {fx: 426.0, fy: 386.0, cx: 255.5, cy: 159.5}
-    T_world_sensor: {position_m: [1.95, -1.95, 1.98], look_at_m: [0.0, 0.0, 0.5]}
+    T_world_sensor: {position_m: [1.400, -1.400, 2.600], look_at_m: [0.000, 0.000, 0.950]}
     frame_rate_hz: 30
     phase_s: 0.016
     range_m: {min: 0.5, max: 6.0}
-    stereo: {baseline_m: 0.22, disparity_sigma_px: 0.15, exposure_s: 0.002, min_texture: 0.08}
+    stereo: {baseline_m: 0.22, disparity_sigma_px: 0.15, exposure_s: 0.002, min_texture: 0.08, projector_range_m: 5.0}
 
+  - id: range_ne_w
+    modality: range
+    resolution: {width_px: 176, height_px: 144}
+    intrinsics: {fx: 220.0, fy: 231.0, cx: 87.5, cy: 71.5}
+    T_world_sensor: {position_m: [1.400, 1.400, 2.600], look_at_m: [0.900, -0.500, 0.300]}
+    frame_rate_hz: 30
+    phase_s: 0.003
+    range_m: {min: 0.1, max: 5.0}
+    range: {noise_sigma_at_1m_m: 0.005, noise_growth_per_m: 1.0, exposure_s: 0.02, min_ir_return: 0.05}
+  - id: range_sw_w
+    modality: range
+    resolution: {width_px: 176, height_px: 144}
+    intrinsics: {fx: 220.0, fy: 231.0, cx: 87.5, cy: 71.5}
+    T_world_sensor: {position_m: [-1.400, -1.400, 2.600], look_at_m: [-0.900, 0.500, 0.300]}
+    frame_rate_hz: 30
+    phase_s: 0.009
+    range_m: {min: 0.1, max: 5.0}
+    range: {noise_sigma_at_1m_m: 0.005, noise_growth_per_m: 1.0, exposure_s: 0.02, min_ir_return: 0.05}
+  - id: stereo_nw_w
+    modality: stereo
+    resolution: {width_px: 512, height_px: 320}
+    intrinsics: {fx: 426.0, fy: 386.0, cx: 255.5, cy: 159.5}
+    T_world_sensor: {position_m: [-1.400, 1.400, 2.600], look_at_m: [0.500, 0.900, 0.300]}
+    frame_rate_hz: 30
+    phase_s: 0.015
+    range_m: {min: 0.5, max: 6.0}
+    stereo: {baseline_m: 0.22, disparity_sigma_px: 0.15, exposure_s: 0.002, min_texture: 0.08, projector_range_m: 5.0}
+  - id: stereo_se_w
+    modality: stereo
+    resolution: {width_px: 512, height_px: 320}
+    intrinsics: {fx: 426.0, fy: 386.0, cx: 255.5, cy: 159.5}
+    T_world_sensor: {position_m: [1.400, -1.400, 2.600], look_at_m: [-0.500, -0.900, 0.300]}
+    frame_rate_hz: 30
+    phase_s: 0.021
+    range_m: {min: 0.5, max: 6.0}
+    stereo: {baseline_m: 0.22, disparity_sigma_px: 0.15, exposure_s: 0.002, min_texture: 0.08, projector_range_m: 5.0}
+
+  - id: ov_ne
+    modality: stereo
+    resolution: {width_px: 512, height_px: 320}
+    intrinsics: {fx: 426.0, fy: 386.0, cx: 255.5, cy: 159.5}
+    T_world_sensor: {position_m: [0.75, 0.75, 2.6], look_at_m: [0.8, 0.7, 0.0]}
+    frame_rate_hz: 30
+    phase_s: 0.0
+    range_m: {min: 0.5, max: 6.0}
+    stereo: {baseline_m: 0.22, disparity_sigma_px: 0.15, exposure_s: 0.002, min_texture: 0.08, projector_range_m: 5.0}
+  - id: ov_nw
+    modality: stereo
+    resolution: {width_px: 512, height_px: 320}
+    intrinsics: {fx: 426.0, fy: 386.0, cx: 255.5, cy: 159.5}
+    T_world_sensor: {position_m: [-0.75, 0.75, 2.6], look_at_m: [-0.8, 0.7, 0.0]}
+    frame_rate_hz: 30
+    phase_s: 0.003
+    range_m: {min: 0.5, max: 6.0}
+    stereo: {baseline_m: 0.22, disparity_sigma_px: 0.15, exposure_s: 0.002, min_texture: 0.08, projector_range_m: 5.0}
+  - id: ov_sw
+    modality: stereo
+    resolution: {width_px: 512, height_px: 320}
+    intrinsics: {fx: 426.0, fy: 386.0, cx: 255.5, cy: 159.5}
+    T_world_sensor: {position_m: [-0.75, -0.75, 2.6], look_at_m: [-0.8, -0.7, 0.0]}
+    frame_rate_hz: 30
+    phase_s: 0.006
+    range_m: {min: 0.5, max: 6.0}
+    stereo: {baseline_m: 0.22, disparity_sigma_px: 0.15, exposure_s: 0.002, min_texture: 0.08, projector_range_m: 5.0}
+  - id: ov_se
+    modality: stereo
+    resolution: {width_px: 512, height_px: 320}
+    intrinsics: {fx: 426.0, fy: 386.0, cx: 255.5, cy: 159.5}
+    T_world_sensor: {position_m: [0.75, -0.75, 2.6], look_at_m: [0.8, -0.7, 0.0]}
+    frame_rate_hz: 30
+    phase_s: 0.009
+    range_m: {min: 0.5, max: 6.0}
+    stereo: {baseline_m: 0.22, disparity_sigma_px: 0.15, exposure_s: 0.002, min_texture: 0.08, projector_range_m: 5.0}
+  - id: mw_n
+    modality: stereo
+    resolution: {width_px: 512, height_px: 320}
+    intrinsics: {fx: 426.0, fy: 386.0, cx: 255.5, cy: 159.5}
+    T_world_sensor: {position_m: [0.0, 1.45, 2.6], look_at_m: [0.0, 0.0, 0.3]}
+    frame_rate_hz: 30
+    phase_s: 0.012
+    range_m: {min: 0.5, max: 6.0}
+    stereo: {baseline_m: 0.22, disparity_sigma_px: 0.15, exposure_s: 0.002, min_texture: 0.08, projector_range_m: 5.0}
+  - id: mw_s
+    modality: stereo
+    resolution: {width_px: 512, height_px: 320}
+    intrinsics: {fx: 426.0, fy: 386.0, cx: 255.5, cy: 159.5}
+    T_world_sensor: {position_m: [0.0, -1.45, 2.6], look_at_m: [0.0, 0.0, 0.3]}
+    frame_rate_hz: 30
+    phase_s: 0.015
+    range_m: {min: 0.5, max: 6.0}
+    stereo: {baseline_m: 0.22, disparity_sigma_px: 0.15, exposure_s: 0.002, min_texture: 0.08, projector_range_m: 5.0}
+  - id: mw_w
+    modality: stereo
+    resolution: {width_px: 512, height_px: 320}
+    intrinsics: {fx: 426.0, fy: 386.0, cx: 255.5, cy: 159.5}
+    T_world_sensor: {position_m: [-1.45, 0.0, 2.6], look_at_m: [0.0, 0.0, 0.3]}
+    frame_rate_hz: 30
+    phase_s: 0.018
+    range_m: {min: 0.5, max: 6.0}
+    stereo: {baseline_m: 0.22, disparity_sigma_px: 0.15, exposure_s: 0.002, min_texture: 0.08, projector_range_m: 5.0}
+  - id: mw_e
+    modality: stereo
+    resolution: {width_px: 512, height_px: 320}
+    intrinsics: {fx: 426.0, fy: 386.0, cx: 255.5, cy: 159.5}
+    T_world_sensor: {position_m: [1.45, 0.0, 2.6], look_at_m: [0.0, 0.0, 0.3]}
+    frame_rate_hz: 30
+    phase_s: 0.021
+    range_m: {min: 0.5, max: 6.0}
+    stereo: {baseline_m: 0.22, disparity_sigma_px: 0.15, exposure_s: 0.002, min_texture: 0.08, projector_range_m: 5.0}
+  - id: side_n
+    modality: stereo
+    resolution: {width_px: 512, height_px: 320}
+    intrinsics: {fx: 426.0, fy: 386.0, cx: 255.5, cy: 159.5}
+    T_world_sensor: {position_m: [-1.45, 0.75, 1.95], look_at_m: [1.5, 0.75, 1.75]}
+    frame_rate_hz: 30
+    phase_s: 0.021
+    range_m: {min: 0.5, max: 6.0}
+    stereo: {baseline_m: 0.22, disparity_sigma_px: 0.15, exposure_s: 0.002, min_texture: 0.08, projector_range_m: 5.0}
+  - id: side_s
+    modality: stereo
+    resolution: {width_px: 512, height_px: 320}
+    intrinsics: {fx: 426.0, fy: 386.0, cx: 255.5, cy: 159.5}
+    T_world_sensor: {position_m: [-1.45, -0.75, 1.95], look_at_m: [1.5, -0.75, 1.75]}
+    frame_rate_hz: 30
+    phase_s: 0.024
+    range_m: {min: 0.5, max: 6.0}
+    stereo: {baseline_m: 0.22, disparity_sigma_px: 0.15, exposure_s: 0.002, min_texture: 0.08, projector_range_m: 5.0}
 robots:
-  - id: ur10e
-    urdf: ${shared}/data/robots/ur10e/robot.urdf
-    T_world_base: {translation_m: [0.0, 0.0, 0.6], rpy_rad: [0.0, 0.0, 0.0]}
-    # UR does not publish acceleration limits; these are conservative assumptions.
+  - id: ur5e
+    urdf: ${shared}/data/robots/ur5e/robot.urdf
+    T_world_base: {translation_m: [-0.3, 0.0, 0.6], rpy_rad: [0.0, 0.0, 3.141592653589793]}
     max_accel_rad_s2: [4.0, 4.0, 6.0, 8.0, 8.0, 8.0]
     geometry: collision
     tools: []
+
+# Closed, solid boxes the integrator vouches for (the scenario's pedestal, stands and crate).
+fixtures:
+  - {id: pedestal, size_m: [0.3, 0.3, 0.595], at_m: [-0.3, 0.0, 0.0]}
+  - {id: stand_a, size_m: [0.3, 0.3, 0.45], at_m: [-0.85, 0.38, 0.0]}
+  - {id: stand_b, size_m: [0.3, 0.3, 0.45], at_m: [-0.85, -0.38, 0.0]}
+  - {id: crate, size_m: [0.5, 0.4, 0.6], at_m: [-1.25, 1.3, 0.0]}

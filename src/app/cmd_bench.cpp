@@ -1,5 +1,5 @@
 // `cellguard bench <stage>`: head-to-head timings of pipeline stages. `bench fusion` runs
-// evidence-grid fusion against OctoMap on identical frames of the default workcell at
+// evidence-grid fusion against OctoMap on identical frames of the paper testbed (testbed_workcell.yaml) at
 // several voxel sizes in one run (docs/fusion.md). `ratio` compares CPU time (all threads),
 // which a loaded machine does not distort; wall times are printed beside it. Other stages
 // register beside it.
@@ -49,7 +49,7 @@ void print_text(const fusion_bench::Result& r) {
 }
 
 int run_fusion_bench(const FusionBenchArgs& args) {
-  const WorkcellConfig cfg = default_workcell();
+  const WorkcellConfig cfg = testbed_workcell();
   const fusion_bench::FrameSet frames = fusion_bench::synthetic_frames(cfg);
   fusion_bench::Options opt;
   opt.threads = args.threads;
@@ -90,7 +90,7 @@ void register_bench(CLI::App& app, CommandResult& result) {
   auto cargs = std::make_shared<CycleBenchArgs>();
   auto* cycle = cmd->add_subcommand(
       "cycle", "The whole safety cycle per stage (p50 / p99 / max) on pre-rendered simulator frames");
-  cycle->add_option("scenario", cargs->scenario, "scenario YAML (default: the embedded scenario)");
+  cycle->add_option("scenario", cargs->scenario, "scenario YAML, or 'default' (the default) / 'testbed'");
   cycle->add_option("--voxel-size", cargs->voxel_sizes_m, "voxel sizes in metres (default 0.05 0.02)")
       ->check(CLI::PositiveNumber);
   cycle->add_option("--cycles", cargs->cycles, "timed cycles after background learning")->check(CLI::Range(1, 10000));

@@ -49,7 +49,7 @@ CycleBenchResult bench_one(const sim::Scenario& base, double voxel_m, int cycles
 }  // namespace
 
 int run_cycle_bench(const CycleBenchArgs& a) {
-  const sim::Scenario base = a.scenario.empty() ? sim::default_scenario() : sim::load_scenario_file(a.scenario);
+  const sim::Scenario base = sim::scenario_by_name(a.scenario);
   std::string json = fmt::format(R"({{"stage": "cycle", "scenario": "{}", "resolutions": [)", base.name);
   for (size_t i = 0; i < a.voxel_sizes_m.size(); ++i) {
     const CycleBenchResult r = bench_one(base, a.voxel_sizes_m[i], a.cycles);

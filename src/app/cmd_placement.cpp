@@ -119,7 +119,7 @@ void register_placement(CLI::App& app, CommandResult& result) {
   auto* cmd = app.add_subcommand("placement",
                                  "Coverage and redundancy of a sensor layout (paper §III-A); --suggest N proposes mounts");
   auto args = std::make_shared<PlacementArgs>();
-  cmd->add_option("WORKCELL_OR_SCENARIO", args->input, "workcell or scenario YAML (default: the embedded scenario)");
+  cmd->add_option("WORKCELL_OR_SCENARIO", args->input, "workcell or scenario YAML, or 'default' (the default) / 'testbed'");
   cmd->add_option("--out", args->out_dir, "folder for the pictures, the CSV and summary.md");
   cmd->add_option("--suggest", args->suggest, "search an N-sensor layout on the frame's top edges")->check(CLI::Range(1, 16));
   cmd->add_option("--voxel-size", args->voxel_size_m, "voxel size in metres (default: the workcell's)")

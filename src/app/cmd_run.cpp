@@ -24,6 +24,7 @@ struct RunArgs {
   double duration_s = 0;
   std::string background;
   bool explain = false;
+  bool no_people = false;
 };
 
 void add_common(CLI::App* cmd, RunArgs& a) {
@@ -36,10 +37,13 @@ void add_common(CLI::App* cmd, RunArgs& a) {
   cmd->add_flag("--explain", a.explain,
                 "on each SLOW/HALT caused by unobserved space, print the path through space not seen free that "
                 "joins it to an access face");
+  cmd->add_flag("--no-people", a.no_people,
+                "drop the scenario's people: the cell with nobody inside (every HALT is then a false halt)");
 }
 
 sim::Scenario load_scenario(const RunArgs& a) {
-  sim::Scenario s = a.scenario.empty() ? sim::default_scenario() : sim::load_scenario_file(a.scenario);
+  sim::Scenario s = sim::scenario_by_name(a.scenario);
+  if (a.no_people) s.people.clear();
   if (a.voxel_size_m > 0) set_voxel_size(s.workcell, a.voxel_size_m);
   if (a.duration_s > 0) s.duration_s = a.duration_s;
   return s;
@@ -78,7 +82,7 @@ class SimulatorCommands : public runtime::RobotCommandSink {
 void register_run(CLI::App& app, CommandResult& result) {
   auto a = std::make_shared<RunArgs>();
   auto* cmd = app.add_subcommand("run", "Run the safety cycle on a scenario (default: the embedded default scenario)");
-  cmd->add_option("SCENARIO", a->scenario, "scenario YAML (default: embedded default scenario)");
+  cmd->add_option("SCENARIO", a->scenario, "scenario YAML, or 'default' (the default) / 'testbed' (the paper's testbed)");
   cmd->add_option("--duration", a->duration_s, "override the scenario duration [s]")->check(finite_positive());
   add_common(cmd, *a);
   cmd->callback([&result, a] {
@@ -103,13 +107,12 @@ void register_record(CLI::App& app, CommandResult& result) {
   auto a = std::make_shared<RunArgs>();
   auto dir = std::make_shared<std::string>();
   auto* cmd = app.add_subcommand("record", "Run a scenario live and record every sensor frame and joint state");
-  cmd->add_option("SCENARIO", a->scenario, "scenario YAML ('default' for the embedded one)")->required();
+  cmd->add_option("SCENARIO", a->scenario, "scenario YAML, or 'default' / 'testbed' for an embedded one")->required();
   cmd->add_option("DIR", *dir, "recording folder to create")->required();
   cmd->add_option("--duration", a->duration_s, "override the scenario duration [s]")->check(finite_positive());
   add_common(cmd, *a);
   cmd->callback([&result, a, dir] {
     result.action = [a, dir] {
-      if (a->scenario == "default") a->scenario.clear();
       sim::Scenario scenario = load_scenario(*a);
       const std::string name = scenario.name;
       io::RecordingWriterOptions ro;

@@ -403,6 +403,13 @@ WorkcellConfig default_workcell() {
                             std::filesystem::current_path());
 }
 
+std::string_view testbed_workcell_yaml() { return embedded_file("testbed_workcell.yaml"); }
+
+WorkcellConfig testbed_workcell() {
+  return load_workcell_text(testbed_workcell_yaml(), "testbed_workcell.yaml (embedded)",
+                            std::filesystem::current_path());
+}
+
 void set_voxel_size(WorkcellConfig& cfg, double voxel_size_m) {
   if (!(voxel_size_m > 0) || !std::isfinite(voxel_size_m))
     throw ConfigError(fmt::format("--voxel-size: expected a number > 0, got {}", voxel_size_m));

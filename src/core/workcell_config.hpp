@@ -205,9 +205,14 @@ struct WorkcellConfig {
 WorkcellConfig load_workcell_file(const std::filesystem::path& file);
 WorkcellConfig load_workcell_text(std::string_view yaml_text, std::string_view source_name,
                                   const std::filesystem::path& base_dir);
-// The embedded default workcell (the paper's testbed).
+// The embedded default workcell (config/default_workcell.yaml): a fenced 3 m cell with a UR5e
+// and 18 sensors, laid out so that the robot runs with nobody inside.
 WorkcellConfig default_workcell();
 std::string_view default_workcell_yaml();
+// The embedded paper testbed (config/testbed_workcell.yaml): four corner sensors, a UR10e; the
+// section IV experiments run on it.
+WorkcellConfig testbed_workcell();
+std::string_view testbed_workcell_yaml();
 
 // Overrides the voxel size after loading (CLI --voxel-size), re-validating it.
 void set_voxel_size(WorkcellConfig& cfg, double voxel_size_m);

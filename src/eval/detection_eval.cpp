@@ -186,7 +186,7 @@ int64_t DetectionEvalResult::collisions() const {
 
 DetectionEvalResult run_detection_eval(const DetectionEvalOptions& o) {
   DetectionEvalResult result;
-  sim::Scenario base = sim::default_scenario();
+  sim::Scenario base = sim::testbed_scenario();
   if (o.voxel_size_m > 0) set_voxel_size(base.workcell, o.voxel_size_m);
   if (o.cycle_deadline_s > 0) base.workcell.timing.cycle_deadline_s = o.cycle_deadline_s;
   if (o.sensor_scale != 1.0)

@@ -122,7 +122,7 @@ class Comparer {
 }  // namespace
 
 WorkcellConfig fusion_testbed(double voxel_size_m) {
-  WorkcellConfig wc = default_workcell();
+  WorkcellConfig wc = testbed_workcell();
   wc.robots.clear();
   wc.name = "fusion-testbed";
   if (voxel_size_m > 0) set_voxel_size(wc, voxel_size_m);

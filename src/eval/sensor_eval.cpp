@@ -129,7 +129,7 @@ HoleStats SensorEvalResult::holes(Modality m) const {
 }
 
 WorkcellConfig sensor_bench_workcell(double distance_m) {
-  const WorkcellConfig def = default_workcell();
+  const WorkcellConfig def = testbed_workcell();
   WorkcellConfig wc = def;
   wc.name = "sensor-bench";
   wc.robots.clear();
@@ -144,7 +144,7 @@ WorkcellConfig sensor_bench_workcell(double distance_m) {
         break;
       }
   if (wc.sensors.size() != 2)
-    throw ConfigError("default workcell: the sensor evaluation needs one range and one stereo camera");
+    throw ConfigError("testbed workcell: the sensor evaluation needs one range and one stereo camera");
   wc.bounds_min_m = Vec3d(-2.5, -0.5, 0.0);
   wc.bounds_max_m = Vec3d(2.5, distance_m + 2.0, 2.4);
   return wc;

@@ -147,7 +147,7 @@ std::string write_sensor_eval(const SensorEvalResult& r, const SensorEvalOptions
   const auto any = [](const SensorCase&) { return true; };
   std::string md = "# eval sensors — missed pixels by sensor, clothing and action (paper §IV-A, Fig. 8)\n\n";
   md += fmt::format(
-      "Bench: each sensor type of the default workcell at 1.2 m height, person {:.1f} m away, ground-truth labels "
+      "Bench: each sensor type of the paper testbed at 1.2 m height, person {:.1f} m away, ground-truth labels "
       "from the simulator. {} frames per case ({} cases, {} frames); seed {}{}.\n\n",
       r.distance_m, r.repetitions, r.cases.size(), r.frames.size(), o.seed, o.quick ? ", quick mode" : "");
   md += "## By clothing (all actions), missed share of person pixels, mean ± std over frames\n\n";

@@ -292,7 +292,7 @@ SafetyZoneRow safety_human(const WorkcellConfig& cfg, double voxel_m, int cases,
 
 ZonesEvalResult run_zones_eval(const ZonesEvalOptions& o) {
   ZonesEvalResult r;
-  WorkcellConfig cfg = default_workcell();
+  WorkcellConfig cfg = testbed_workcell();
   if (o.intrusion_allowance_m >= 0) cfg.people.intrusion_allowance_m = o.intrusion_allowance_m;
   r.horizon_s = cfg.timing.danger_horizon_s();
   r.voxel_size_m = o.voxel_size_m;

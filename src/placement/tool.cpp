@@ -10,8 +10,8 @@ namespace cellguard::placement {
 
 sim::Scenario load_placement_input(const std::filesystem::path& file, std::optional<double> voxel_size_m) {
   sim::Scenario sc;
-  if (file.empty()) {
-    sc = sim::default_scenario();
+  if (file.empty() || file == "default" || file == "testbed") {
+    sc = sim::scenario_by_name(file.string());
   } else {
     bool is_scenario = false;
     try {

@@ -1,42 +1,56 @@
 #include "runtime/frame_check.hpp"
 
 #include <fmt/format.h>
+#include <tbb/parallel_for.h>
 
 #include <cmath>
 #include <cstring>
 
 namespace cellguard::runtime {
 
-uint64_t depth_fingerprint(const Image<float>& depth) {
-  // Every pixel: noise makes consecutive real frames differ in many pixels, so equality of
-  // the whole image is a reliable sign of a frozen source. FNV-1a over the raw bits.
-  uint64_t h = 1469598103934665603ull;
+// Every pixel: noise makes consecutive real frames differ in many pixels, so equality of the
+// whole image is a reliable sign of a frozen source. FNV-1a over the raw bits in four
+// interleaved lanes: one chain of dependent multiplies per pixel made this check take 4.3 ms
+// of the cycle with 18 sensors.
+DepthScan scan_depth(const Image<float>& depth) {
+  constexpr uint64_t kPrime = 1099511628211ull;
+  uint64_t h[4] = {1469598103934665603ull, 1469598103934665603ull ^ 1, 1469598103934665603ull ^ 2,
+                   1469598103934665603ull ^ 3};
   const float* p = depth.data();
-  for (int64_t i = 0; i < depth.size(); ++i) {
+  const int64_t n = depth.size(), n4 = n & ~int64_t(3);
+  bool bad = false;
+  for (int64_t i = 0; i < n4; i += 4)
+    for (int l = 0; l < 4; ++l) {
+      uint32_t bits;
+      std::memcpy(&bits, p + i + l, 4);
+      h[l] = (h[l] ^ bits) * kPrime;
+      bad |= !(p[i + l] >= 0.0f) || std::isinf(p[i + l]);
+    }
+  for (int64_t i = n4; i < n; ++i) {
     uint32_t bits;
     std::memcpy(&bits, p + i, 4);
-    h = (h ^ bits) * 1099511628211ull;
+    h[0] = (h[0] ^ bits) * kPrime;
+    bad |= !(p[i] >= 0.0f) || std::isinf(p[i]);
   }
-  return h;
+  uint64_t f = h[0];
+  for (int l = 1; l < 4; ++l) f = (f ^ h[l]) * kPrime;
+  return {f, bad};
 }
 
-FrameChecker::FrameChecker(const WorkcellConfig& cfg) : cfg_(cfg), last_(cfg.sensors.size()) {}
+uint64_t depth_fingerprint(const Image<float>& depth) { return scan_depth(depth).fingerprint; }
 
-namespace {
-
-// Corrupt values (NaN, inf, negative) are a fault; 0 is "no return" and fine.
-bool has_corrupt_depth(const Image<float>& depth) {
-  const float* p = depth.data();
-  bool bad = false;
-  for (int64_t i = 0; i < depth.size(); ++i) bad |= !(p[i] >= 0.0f) || std::isinf(p[i]);
-  return bad;
-}
-
-}  // namespace
+FrameChecker::FrameChecker(const WorkcellConfig& cfg) : cfg_(cfg), last_(cfg.sensors.size()), scans_(cfg.sensors.size()) {}
 
 void FrameChecker::check(const CycleInput& in, std::vector<char>& usable, std::vector<Fault>& faults) {
   const size_t n = cfg_.sensors.size();
   usable.assign(n, 0);
+  // The pixel scans first, sensors side by side; the decisions below stay in sensor order.
+  tbb::parallel_for(size_t(0), n, [&](size_t i) {
+    const bool scan = i < in.sensors.size() && in.sensors[i].present &&
+                      in.sensors[i].frame.depth_m.width() == cfg_.sensors[i].width_px &&
+                      in.sensors[i].frame.depth_m.height() == cfg_.sensors[i].height_px;
+    scans_[i] = scan ? scan_depth(in.sensors[i].frame.depth_m) : DepthScan{};
+  });
   for (size_t i = 0; i < n; ++i) {
     const SensorConfig& sc = cfg_.sensors[i];
     if (i >= in.sensors.size() || !in.sensors[i].present) {
@@ -61,7 +75,7 @@ void FrameChecker::check(const CycleInput& in, std::vector<char>& usable, std::v
       faults.push_back({FaultKind::invalid_frame, sc.id, "timestamp is not finite"});
       continue;
     }
-    if (has_corrupt_depth(f.depth_m)) {
+    if (scans_[i].corrupt) {
       faults.push_back({FaultKind::invalid_frame, sc.id, "depth image holds NaN, infinite or negative values"});
       continue;
     }
@@ -79,7 +93,7 @@ void FrameChecker::check(const CycleInput& in, std::vector<char>& usable, std::v
       continue;
     }
     Last& last = last_[i];
-    const uint64_t hash = depth_fingerprint(f.depth_m);
+    const uint64_t hash = scans_[i].fingerprint;
     const bool same_frame = last.seen && f.sequence == last.sequence && f.timestamp_s == last.timestamp_s;
     const bool same_content = last.seen && !same_frame && hash == last.content_hash;
     last.seen = true;

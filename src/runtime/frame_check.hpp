@@ -14,6 +14,14 @@
 
 namespace cellguard::runtime {
 
+// One pass over a depth image's pixels: its content fingerprint (depth_fingerprint) and
+// whether any value is corrupt (NaN, inf, negative; 0 is "no return" and fine).
+struct DepthScan {
+  uint64_t fingerprint = 0;
+  bool corrupt = false;
+};
+DepthScan scan_depth(const Image<float>& depth);
+
 // Remembers what each sensor delivered last cycle, to catch frozen (repeated) frames.
 class FrameChecker {
  public:
@@ -32,6 +40,7 @@ class FrameChecker {
   };
   const WorkcellConfig& cfg_;
   std::vector<Last> last_;
+  std::vector<DepthScan> scans_;  // this cycle's pixel scan per sensor
 };
 
 // Checks one robot's joint state: present, finite, right size, within limits slack, fresh.
@@ -39,7 +48,7 @@ class FrameChecker {
 std::optional<Fault> check_robot_state(const RobotConfig& robot, int dof, const RobotSample& s, double cycle_time_s,
                                        double max_age_s);
 
-// A cheap content fingerprint of a depth image (sampled), to detect frozen drivers that keep
+// A content fingerprint of a depth image (every pixel), to detect frozen drivers that keep
 // re-sending the same image with fresh timestamps.
 uint64_t depth_fingerprint(const Image<float>& depth);
 

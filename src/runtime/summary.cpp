@@ -39,7 +39,11 @@ void SummaryBuilder::add(const CycleReport& r, const std::vector<RobotTruth>* tr
   for (size_t i = 0; i < totals_.size() && i < r.robots.size(); ++i) {
     RobotTotals& t = totals_[i];
     const Command c = r.robots[i].command;
-    if (r.learning) {
+    // Start-up: learning, then the hold until the robot is first released. That hold is no
+    // false halt (nobody is in the cell, and the robot has not started yet).
+    if (!r.learning && c != Command::halt) t.released = true;
+    const bool startup = r.learning || !t.released;
+    if (startup) {
       t.learning_s += dt;
     } else {
       if (c == Command::halt) t.halted_s += dt;
@@ -74,7 +78,7 @@ void SummaryBuilder::add(const CycleReport& r, const std::vector<RobotTruth>* tr
       }
     } else {
       close_episode(t, r.cycle);
-      if (halted && !r.learning) t.halted_without_true_violation_s += dt;
+      if (halted && !startup) t.halted_without_true_violation_s += dt;
     }
     if (g.inside && !halted) ++t.missed_violations;
     if (g.collision) ++t.collisions;

@@ -38,6 +38,8 @@ class SummaryBuilder {
 
   struct RobotTotals {
     int halts = 0, slows = 0;
+    // learning_s: start-up (learning, then held until first released); halted_s and
+    // slowed_s count the time after it.
     double halted_s = 0, slowed_s = 0, learning_s = 0;
     int true_violations = 0, missed_violations = 0, collisions = 0;
     int violation_episodes = 0, late_halts = 0, max_halt_delay_cycles = 0;
@@ -49,6 +51,7 @@ class SummaryBuilder {
     bool episode_halted = false;
     Command last = Command::run;
     bool seen = false;
+    bool released = false;  // commanded RUN or SLOW once since learning ended
   };
   const std::vector<RobotTotals>& totals() const { return totals_; }
   bool has_truth() const { return has_truth_; }

@@ -310,7 +310,9 @@ Scenario load_scenario_text(std::string_view text, std::string_view source_name,
     auto wc = m.required("workcell");
     const std::string w = wc.string();
     try {
-      s.workcell = w == "default" ? default_workcell() : load_workcell_file(wc.path_value(base));
+      s.workcell = w == "default"   ? default_workcell()
+                   : w == "testbed" ? testbed_workcell()
+                                    : load_workcell_file(wc.path_value(base));
     } catch (const ConfigError& e) {
       wc.fail(fmt::format("cannot load the workcell: {}", e.what()));
     }
@@ -381,6 +383,18 @@ std::string_view default_scenario_yaml() { return embedded_file("default_scenari
 
 Scenario default_scenario() {
   return load_scenario_text(default_scenario_yaml(), "default_scenario.yaml (embedded)", std::filesystem::current_path());
+}
+
+std::string_view testbed_scenario_yaml() { return embedded_file("testbed_scenario.yaml"); }
+
+Scenario testbed_scenario() {
+  return load_scenario_text(testbed_scenario_yaml(), "testbed_scenario.yaml (embedded)", std::filesystem::current_path());
+}
+
+Scenario scenario_by_name(const std::string& name_or_file) {
+  if (name_or_file.empty() || name_or_file == "default") return default_scenario();
+  if (name_or_file == "testbed") return testbed_scenario();
+  return load_scenario_file(name_or_file);
 }
 
 }  // namespace cellguard::sim

@@ -79,6 +79,12 @@ Scenario load_scenario_text(std::string_view yaml_text, std::string_view source_
 // The embedded default scenario (config/default_scenario.yaml) on the default workcell.
 Scenario default_scenario();
 std::string_view default_scenario_yaml();
+// The embedded paper testbed scenario (config/testbed_scenario.yaml, workcell "testbed").
+Scenario testbed_scenario();
+std::string_view testbed_scenario_yaml();
+// What the CLI's SCENARIO argument names: "" or "default" -> default_scenario(), "testbed" ->
+// testbed_scenario(), anything else a scenario file.
+Scenario scenario_by_name(const std::string& name_or_file);
 
 // A scenario with the given workcell and nothing else (no objects, robots idle, nobody):
 // a starting point for programmatic experiments.

@@ -31,12 +31,12 @@ std::string write_config(const std::string& name, const std::string& text) {
 }  // namespace
 
 TEST(Cli, ValidateDefaultWorkcellExitsZero) {
-  const std::string path = write_config("cg_default.yaml", std::string(cellguard::default_workcell_yaml()));
+  const std::string path = write_config("cg_default.yaml", std::string(cellguard::testbed_workcell_yaml()));
   EXPECT_EQ(run({"validate", path}), 0);
 }
 
 TEST(Cli, ValidateBadConfigsExitTwo) {
-  const std::string good(cellguard::default_workcell_yaml());
+  const std::string good(cellguard::testbed_workcell_yaml());
   auto variant = [&](const std::string& from, const std::string& to) {
     std::string s = good;
     const auto pos = s.find(from);

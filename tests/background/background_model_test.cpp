@@ -23,7 +23,7 @@ BackgroundModel learn(const WorkcellConfig& cfg, const SyntheticCell& cell, cons
 }
 
 TEST(BackgroundModel, ClosedBoxInsideIsBackgroundScreenShadowIsNot) {
-  const WorkcellConfig cfg = default_workcell();
+  const WorkcellConfig cfg = testbed_workcell();
   SyntheticCell cell(cfg);
   const BackgroundModel m = learn(cfg, cell, ArmPose{});
   EXPECT_EQ(m.learned_frames(), 10);
@@ -37,7 +37,7 @@ TEST(BackgroundModel, ClosedBoxInsideIsBackgroundScreenShadowIsNot) {
 }
 
 TEST(BackgroundModel, MovingLinksAndTheirMarginAreNeverBackground) {
-  const WorkcellConfig cfg = default_workcell();
+  const WorkcellConfig cfg = testbed_workcell();
   SyntheticCell cell(cfg);
   const ArmPose pose{};
   const BackgroundModel m = learn(cfg, cell, pose);
@@ -52,7 +52,7 @@ TEST(BackgroundModel, MovingLinksAndTheirMarginAreNeverBackground) {
 }
 
 TEST(BackgroundModel, WholeRobotAsMovingIsConservative) {
-  const WorkcellConfig cfg = default_workcell();
+  const WorkcellConfig cfg = testbed_workcell();
   SyntheticCell cell(cfg);
   BackgroundLearner learner(cfg);
   const auto f = cell.frame(ArmPose{});
@@ -66,7 +66,7 @@ TEST(BackgroundModel, WholeRobotAsMovingIsConservative) {
 }
 
 TEST(BackgroundModel, OccupiedInHalfTheFramesIsStatic) {
-  const WorkcellConfig cfg = default_workcell();
+  const WorkcellConfig cfg = testbed_workcell();
   const GridGeometry g = cfg.grid();
   BackgroundLearner learner(cfg, LearnOptions{0.5});
   BitGrid occ(g), free(g), none(g);
@@ -89,7 +89,7 @@ TEST(BackgroundModel, OccupiedInHalfTheFramesIsStatic) {
 // background.occupied_fraction (default 0.1): a voxel the empty cell showed occupied in one
 // learning frame of ten is structure (surface noise), one never shown occupied is not.
 TEST(BackgroundModel, OccupiedOnceInTenFramesIsStaticByDefault) {
-  WorkcellConfig cfg = default_workcell();
+  WorkcellConfig cfg = testbed_workcell();
   EXPECT_DOUBLE_EQ(cfg.background.occupied_fraction, 0.1);
   const GridGeometry g = cfg.grid();
   // Ten frames of an empty cell in which voxel (5, 5, 5) shows occupied once.
@@ -114,7 +114,7 @@ TEST(BackgroundModel, OccupiedOnceInTenFramesIsStaticByDefault) {
 
 // The surface shell: the 26-neighbours of static surfaces that are not background.
 TEST(BackgroundModel, SurfaceShellIsTheNeighbourhoodOfStaticSurfaces) {
-  const WorkcellConfig cfg = default_workcell();
+  const WorkcellConfig cfg = testbed_workcell();
   const GridGeometry g = cfg.grid();
   BitGrid st(g), inacc(g);
   st.set(10, 10, 10);
@@ -134,7 +134,7 @@ TEST(BackgroundModel, SurfaceShellIsTheNeighbourhoodOfStaticSurfaces) {
 
 // The floor layers are background, whole; the layer above them is not. The shell leaves them out.
 TEST(BackgroundModel, FloorLayersArePartOfTheBackground) {
-  const WorkcellConfig cfg = default_workcell();
+  const WorkcellConfig cfg = testbed_workcell();
   const GridGeometry g = cfg.grid();
   BitGrid st(g), none(g);
   st.set(10, 10, 2);
@@ -156,7 +156,7 @@ TEST(BackgroundModel, FloorLayersArePartOfTheBackground) {
 // bottom voxels the band leaves unknown is still closed (its inside is background).
 TEST(BackgroundModel, FloorBandSealsAClosedStandWhoseBottomEdgeIsUnknown) {
   for (double clearance_m : {0.1, 0.0}) {
-    WorkcellConfig cfg = default_workcell();
+    WorkcellConfig cfg = testbed_workcell();
     cfg.people.floor_clearance_m = clearance_m;  // 0.1 m: two floor layers at 5 cm
     const GridGeometry g = cfg.grid();
     BitGrid occ(g), free(g), none(g), inside(g), upper(g);
@@ -179,7 +179,7 @@ TEST(BackgroundModel, FloorBandSealsAClosedStandWhoseBottomEdgeIsUnknown) {
 }
 
 TEST(BackgroundModel, AOneVoxelHoleInAFaceDoesNotOpenABoxButATwoByTwoHoleDoes) {
-  const WorkcellConfig cfg = default_workcell();
+  const WorkcellConfig cfg = testbed_workcell();
   const GridGeometry g = cfg.grid();
   for (int width : {1, 2}) {
     for (int face = 0; face < 3; ++face) {  // a side face (x), a side face (y), the lid (z)
@@ -207,7 +207,7 @@ TEST(BackgroundModel, AOneVoxelHoleInAFaceDoesNotOpenABoxButATwoByTwoHoleDoes) {
 }
 
 TEST(BackgroundModel, FinishWithoutFramesThrows) {
-  const WorkcellConfig cfg = default_workcell();
+  const WorkcellConfig cfg = testbed_workcell();
   BackgroundLearner learner(cfg);
   EXPECT_THROW(learner.finish(BitGrid(cfg.grid())), std::logic_error);
 }
@@ -222,7 +222,7 @@ class BackgroundFile : public ::testing::Test {
 };
 
 TEST_F(BackgroundFile, RoundTrips) {
-  const WorkcellConfig cfg = default_workcell();
+  const WorkcellConfig cfg = testbed_workcell();
   SyntheticCell cell(cfg);
   const BackgroundModel m = learn(cfg, cell, ArmPose{});
   const auto file = dir_ / "roundtrip.cgbg";
@@ -243,7 +243,7 @@ std::string load_error(const std::filesystem::path& file, const WorkcellConfig& 
 }
 
 TEST_F(BackgroundFile, MismatchingConfigIsRefusedWithAClearMessage) {
-  const WorkcellConfig cfg = default_workcell();
+  const WorkcellConfig cfg = testbed_workcell();
   SyntheticCell cell(cfg);
   const auto file = dir_ / "mismatch.cgbg";
   learn(cfg, cell, ArmPose{}).save(file);
@@ -269,7 +269,7 @@ TEST_F(BackgroundFile, MismatchingConfigIsRefusedWithAClearMessage) {
 }
 
 TEST_F(BackgroundFile, BrokenFilesAreRefused) {
-  const WorkcellConfig cfg = default_workcell();
+  const WorkcellConfig cfg = testbed_workcell();
   SyntheticCell cell(cfg);
   const auto good = dir_ / "good.cgbg";
   learn(cfg, cell, ArmPose{}).save(good);

@@ -17,7 +17,7 @@ namespace {
 FixtureConfig box(Vec3d size, Vec3d at, double yaw_rad = 0.0) { return {"box", size, at, yaw_rad}; }
 
 TEST(FixtureVoxels, OnlyCubesWhollyInsideTheBoxAndOneVoxelDeeperForTheCheck) {
-  const GridGeometry g = default_workcell().grid();
+  const GridGeometry g = testbed_workcell().grid();
   // Aligned with the grid: x, y in [-0.5, -0.1] (voxels 30..37), z in [0, 0.4] (0..7).
   const FixtureConfig aligned = box({0.4, 0.4, 0.4}, {-0.3, -0.3, 0.0});
   EXPECT_EQ(fixture_voxels(g, aligned, 0.0).size(), 8u * 8u * 8u);
@@ -34,7 +34,7 @@ TEST(FixtureVoxels, OnlyCubesWhollyInsideTheBoxAndOneVoxelDeeperForTheCheck) {
 // own frame by the inverse rotation), and every voxel whose circumscribed sphere lies inside
 // is returned.
 TEST(FixtureVoxels, TurnedBoxesHoldExactlyTheirInsideCubes) {
-  const GridGeometry g = default_workcell().grid();
+  const GridGeometry g = testbed_workcell().grid();
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> size(0.2, 1.0), pos(-1.0, 1.0), yaw(-3.2, 3.2);
   const double vs = g.voxel_size_m();
@@ -71,7 +71,7 @@ TEST(FixtureVoxels, TurnedBoxesHoldExactlyTheirInsideCubes) {
 // it: BackgroundModel.AOneVoxelHoleInAFaceDoesNotOpenABoxButATwoByTwoHoleDoes) is sealed
 // when the box is declared, and a declared box elsewhere seals nothing here.
 TEST(FixtureBackground, ADeclaredBoxIsSealedThoughAFaceWasNeverSeen) {
-  WorkcellConfig cfg = default_workcell();
+  WorkcellConfig cfg = testbed_workcell();
   const GridGeometry g = cfg.grid();
   BitGrid occ(g), free(g), none(g), inside(g);
   testing::set_shell(occ, {30, 30, 2}, {38, 38, 10});
@@ -94,7 +94,7 @@ TEST(FixtureBackground, ADeclaredBoxIsSealedThoughAFaceWasNeverSeen) {
 }
 
 TEST(FixtureMonitor, ReportsAFixtureWhoseInsideIsSeenFree) {
-  WorkcellConfig cfg = default_workcell();
+  WorkcellConfig cfg = testbed_workcell();
   cfg.fixtures = {box({0.4, 0.4, 0.4}, {-0.3, -0.3, 0.0}), box({0.4, 0.4, 0.4}, {0.5, 0.5, 0.0})};
   cfg.fixtures[1].id = "other";
   const FixtureMonitor monitor(cfg);

@@ -12,7 +12,7 @@ using testing::Person;
 using testing::SyntheticCell;
 
 struct Fixture {
-  WorkcellConfig cfg = default_workcell();
+  WorkcellConfig cfg = testbed_workcell();
   SyntheticCell cell{cfg};
   BackgroundModel model;
   RobotRemovalMask removal{cfg};

@@ -27,7 +27,7 @@ void clear_band(const WorkcellConfig& cfg, BitGrid& g) {
 }
 
 struct Fixture {
-  WorkcellConfig cfg = default_workcell();
+  WorkcellConfig cfg = testbed_workcell();
   SyntheticCell cell{cfg};
   BackgroundModel model;
   RobotRemovalMask removal{cfg};

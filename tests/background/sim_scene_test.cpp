@@ -19,7 +19,7 @@ using testing::SimPipeline;
 // The default scenario with its worker replaced by a person standing behind the screen
 // from the start (invisible to every sensor), and a short learning phase.
 sim::Scenario scene_with_hidden_person() {
-  sim::Scenario s = sim::default_scenario();
+  sim::Scenario s = sim::testbed_scenario();
   s.people.clear();
   sim::PersonScript hidden;
   hidden.id = "hidden";

@@ -54,7 +54,7 @@ std::string error_of(const std::string& yaml) {
 }  // namespace
 
 TEST(WorkcellConfig, DefaultWorkcellLoads) {
-  const WorkcellConfig c = default_workcell();
+  const WorkcellConfig c = testbed_workcell();
   EXPECT_EQ(c.sensors.size(), 4u);
   EXPECT_EQ(c.robots.size(), 1u);
   EXPECT_EQ(c.grid().dims(), Vec3i(80, 80, 40));

@@ -17,7 +17,7 @@ namespace cellguard {
 namespace {
 
 TEST(IntegratorAgreementOnSimulatorFrames, ProjectiveAgreesWithRaycast) {
-  const sim::Scenario sc = sim::default_scenario();
+  const sim::Scenario sc = sim::testbed_scenario();
   sim::Simulator sim(sc);
   std::vector<DepthFrame> frames(sc.workcell.sensors.size());
   std::vector<const DepthFrame*> ptrs;

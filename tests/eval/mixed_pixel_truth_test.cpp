@@ -68,7 +68,7 @@ void count_frame(const sim::Simulator& sim, int sensor, const DepthFrame& f, con
 }
 
 FilterCounts measure(bool motion_blur) {
-  sim::Scenario sc = sim::default_scenario();
+  sim::Scenario sc = sim::testbed_scenario();
   sc.artifacts.motion_blur = motion_blur;
   sim::Simulator sim(sc);
   sc.artifacts.noise = false;

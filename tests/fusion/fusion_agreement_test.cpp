@@ -22,7 +22,7 @@ using fusion_test::compare;
 // them. Tolerances: >= 98% of ray-cast hits also projective hits, projective free a
 // subset of ray-cast free (<= 0.1% exceptions), >= 60% of ray-cast free also free.
 TEST(IntegratorAgreement, ProjectiveAgreesWithRaycastOnTheDefaultCell) {
-  const WorkcellConfig c = default_workcell();
+  const WorkcellConfig c = testbed_workcell();
   const auto& frames = fusion_test::default_frames();
   const auto proj = fusion_test::fuse_once(c, frames.span(), Integrator::projective);
   const auto ray = fusion_test::fuse_once(c, frames.span(), Integrator::raycast);
@@ -43,7 +43,7 @@ TEST(IntegratorAgreement, ProjectiveAgreesWithRaycastOnTheDefaultCell) {
 // per-voxel "unknown" into "free" where the block's footprint proves it, never anything else.
 TEST(ProjectiveIntegrator, BlockShortcutsMatchThePerVoxelRule) {
   for (double share : {1.0, 0.25}) {
-    WorkcellConfig c = default_workcell();
+    WorkcellConfig c = testbed_workcell();
     set_voxel_size(c, 0.1);
     c.fusion.free_min_return_share = share;  // the shortcuts use the strict rule: valid for both
     const auto& frames = fusion_test::default_frames();
@@ -74,7 +74,7 @@ TEST(ProjectiveIntegrator, BlockShortcutsMatchThePerVoxelRule) {
 // Fusing the same scene with the sensors listed in any order gives the same bits, and
 // running twice (other thread schedules) too.
 TEST(Fusion, OrderIndependentAndDeterministic) {
-  WorkcellConfig c = default_workcell();
+  WorkcellConfig c = testbed_workcell();
   set_voxel_size(c, 0.1);
   const auto& frames = fusion_test::default_frames();
   const auto ref = fusion_test::fuse_once(c, frames.span(), Integrator::projective);
@@ -104,7 +104,7 @@ TEST(Fusion, OrderIndependentAndDeterministic) {
 }
 
 TEST(Fusion, ClassifyPartitionsTheVolume) {
-  const WorkcellConfig c = default_workcell();
+  const WorkcellConfig c = testbed_workcell();
   const auto& frames = fusion_test::default_frames();
   const auto g = fusion_test::fuse_once(c, frames.span(), Integrator::projective);
   const GridGeometry& geo = g.geometry();

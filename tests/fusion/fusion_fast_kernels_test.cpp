@@ -76,7 +76,7 @@ TEST(FastKernels, SameBitsAsTheReferenceOnTheDefaultCell) {
   const auto& frames = fusion_test::default_frames();
   for (double voxel : {0.05, 0.02, 0.1})
     for (double share : {0.25, 1.0}) {
-      WorkcellConfig c = default_workcell();
+      WorkcellConfig c = testbed_workcell();
       set_voxel_size(c, voxel);
       c.fusion.free_min_return_share = share;
       const fusion::FusionModel model(c);
@@ -96,7 +96,7 @@ TEST(FastKernels, SameBitsAsTheReferenceOverRandomCycles) {
   std::mt19937 rng(2024);
   std::uniform_real_distribution<double> pos(-2.5, 2.5), up(0.3, 2.6), look(-1.0, 1.0);
   for (int trial = 0; trial < 6; ++trial) {
-    WorkcellConfig c = default_workcell();
+    WorkcellConfig c = testbed_workcell();
     set_voxel_size(c, trial % 2 ? 0.05 : 0.08);
     c.fusion.free_min_return_share = trial % 3 == 0 ? 1.0 : 0.25;
     for (size_t i = 0; i < c.sensors.size(); ++i)
@@ -116,7 +116,7 @@ TEST(FastKernels, SameBitsAsTheReferenceOverRandomCycles) {
 
 // The four cells footprint_cells names are the ones reduce() reads.
 TEST(FastKernels, FootprintCellsAreTheCellsReduceReads) {
-  const fusion::FusionModel model(default_workcell());
+  const fusion::FusionModel model(testbed_workcell());
   const fusion::PyramidLayout& L = model.sensor(2).pyramid;  // 512 x 320
   std::vector<float> cells(size_t(L.cells));
   std::mt19937 rng(5);

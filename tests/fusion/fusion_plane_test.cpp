@@ -157,7 +157,7 @@ TEST(FusionModel, RejectsUnrepresentableEvidence) {
 }
 
 TEST(FusionModel, BandFollowsTheNoiseModel) {
-  const WorkcellConfig c = default_workcell();
+  const WorkcellConfig c = testbed_workcell();
   const fusion::FusionModel m(c);
   for (int i = 0; i < m.sensor_count(); ++i) {
     const SensorConfig& s = c.sensors[size_t(i)];

@@ -70,7 +70,7 @@ inline Frames render_all(const WorkcellConfig& c, const synthetic::Scene& scene)
 inline const Frames& default_frames() {
   static const Frames* frames = [] {
     auto* f = new Frames;  // never freed: lives as long as the test binary
-    const WorkcellConfig c = default_workcell();
+    const WorkcellConfig c = testbed_workcell();
     for (size_t i = 0; i < c.sensors.size(); ++i)
       f->frames.push_back(synthetic::render(c.sensors[i], int(i), synthetic::default_scene()).frame);
     for (auto& fr : f->frames) f->ptrs.push_back(&fr);

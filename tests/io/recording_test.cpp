@@ -547,14 +547,14 @@ TEST(Recording, RobotCsvAndScheduleValidation) {
 
 TEST(Recording, WriterFromLoadedWorkcellKeepsVoxelOverride) {
   const fs::path root = test::fresh_temp_dir("rec_cfg");
-  WorkcellConfig cfg = default_workcell();
+  WorkcellConfig cfg = testbed_workcell();
   set_voxel_size(cfg, 0.02);
   { RecordingWriter w(root / "r", cfg); }
   const RecordingIndex idx = load_recording_index(root / "r");
   EXPECT_EQ(idx.workcell.voxel_size_m, 0.02);
   EXPECT_EQ(idx.workcell.sensors.size(), cfg.sensors.size());
   EXPECT_EQ(idx.workcell.robots[0].urdf, cfg.robots[0].urdf);
-  EXPECT_EQ(idx.workcell_yaml, std::string(default_workcell_yaml()));
+  EXPECT_EQ(idx.workcell_yaml, std::string(testbed_workcell_yaml()));
   EXPECT_EQ(idx.cycles.count, 0);  // no data: no cycles
   RecordingSource src(root / "r");
   CycleInput in;

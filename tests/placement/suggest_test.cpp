@@ -1,5 +1,5 @@
 // The layout search: candidates on the frame's top edges; greedy + local improvement never
-// ends below the current layout; on the default workcell it is at least as good.
+// ends below the current layout; on the paper testbed it is at least as good as the testbed's own layout.
 #include <gtest/gtest.h>
 
 #include "core/config_error.hpp"
@@ -10,7 +10,7 @@ namespace cellguard::placement {
 namespace {
 
 TEST(Suggest, CandidatesLieOnTheTopEdgesAndAimAtTheWorkspace) {
-  const WorkcellConfig wc = default_workcell();
+  const WorkcellConfig wc = testbed_workcell();
   std::vector<int> model_of;
   const std::vector<SensorConfig> models = sensor_models(wc.sensors, model_of);
   ASSERT_EQ(models.size(), 2u);  // range and stereo
@@ -31,9 +31,9 @@ TEST(Suggest, CandidatesLieOnTheTopEdgesAndAimAtTheWorkspace) {
 }
 
 TEST(Suggest, LayoutYamlLoadsAsAWorkcell) {
-  const WorkcellConfig wc = default_workcell();
+  const WorkcellConfig wc = testbed_workcell();
   const std::vector<Candidate> cur = current_layout(wc);
-  std::string yaml(default_workcell_yaml());
+  std::string yaml(testbed_workcell_yaml());
   yaml = yaml.substr(0, yaml.find("\nsensors:") + 1) + layout_yaml(cur) + yaml.substr(yaml.find("\nrobots:") + 1);
   const WorkcellConfig back = load_workcell_text(yaml, "suggested.yaml", ".");
   ASSERT_EQ(back.sensors.size(), wc.sensors.size());
@@ -57,7 +57,7 @@ TEST(Suggest, BoxSceneSearchBeatsABadLayout) {
     for (int y = 14; y < 26; ++y)
       for (int x = 14; x < 26; ++x) s.warning.set(x, y, z);
   const std::vector<RobotSample> samples{s};
-  WorkcellConfig wc = default_workcell();
+  WorkcellConfig wc = testbed_workcell();
   set_voxel_size(wc, 0.1);
   std::vector<int> model_of;
   const std::vector<SensorConfig> models = sensor_models(wc.sensors, model_of);
@@ -82,21 +82,21 @@ TEST(Suggest, BoxSceneSearchBeatsABadLayout) {
   EXPECT_EQ(range, 2);  // the mix of modalities is kept
 }
 
-// The default scenario at 10 cm with two robot samples (built once: the robot model and
-// zones dominate the sanitizer run).
-const PlacementWorld& default_world() {
+// The paper testbed scenario at 10 cm with two robot samples (built once: the robot model and
+// zones dominate the sanitizer run). Four sensors: the suggestion searches for four.
+const PlacementWorld& testbed_world() {
   static const PlacementWorld world = [] {
     SampleOptions so;
     so.samples = 2;
-    return PlacementWorld(load_placement_input({}, 0.1), so);
+    return PlacementWorld(load_placement_input("testbed", 0.1), so);
   }();
   return world;
 }
 
 // The acceptance test (candidates 2 m apart to stay fast; docs/placement.md has the
 // full-size search).
-TEST(Suggest, FindsALayoutAtLeastAsGoodAsTheDefaultOnTheDefaultWorkcell) {
-  const PlacementWorld& world = default_world();
+TEST(Suggest, FindsALayoutAtLeastAsGoodAsTheTestbedsOwn) {
+  const PlacementWorld& world = testbed_world();
   SuggestOptions o;
   o.sensors = 4;
   o.spacing_m = 2.0;
@@ -113,8 +113,8 @@ TEST(Suggest, FindsALayoutAtLeastAsGoodAsTheDefaultOnTheDefaultWorkcell) {
             << ", default " << r.current_score.warning_ge2_share() << ")\n";
 }
 
-TEST(Tool, DefaultScenarioReportIsConsistent) {
-  const PlacementWorld& world = default_world();
+TEST(Tool, TestbedScenarioReportIsConsistent) {
+  const PlacementWorld& world = testbed_world();
   EXPECT_EQ(world.samples().size(), 2u);
   EXPECT_GT(world.cycle_s(), 1.0);
   const PlacementReport r = report_for(world);
@@ -131,7 +131,7 @@ TEST(Tool, DefaultScenarioReportIsConsistent) {
 }
 
 TEST(Tool, WorkcellFileWithoutScenarioUsesFloorAndFrame) {
-  const std::filesystem::path file = std::filesystem::path(CELLGUARD_SOURCE_DIR) / "config/default_workcell.yaml";
+  const std::filesystem::path file = std::filesystem::path(CELLGUARD_SOURCE_DIR) / "config/testbed_workcell.yaml";
   const sim::Scenario sc = load_placement_input(file, 0.2);
   EXPECT_TRUE(sc.objects.empty());
   EXPECT_DOUBLE_EQ(sc.workcell.voxel_size_m, 0.2);

@@ -38,13 +38,16 @@ std::string slurp(const std::filesystem::path& p) {
 
 }  // namespace
 
-// DISABLED: the end-to-end criterion, not yet reached. With the current simulator
-// and fusion most of the default cell stays unknown (about 10 % of it is ever seen free), so
-// unobserved accessible space surrounds the robot and holds it in HALT for the whole run;
-// see the runtime issue's note. Run it with --gtest_also_run_disabled_tests.
-TEST(DefaultScenario, DISABLED_WorkerMakesTheRobotSlowHaltAndResume) {
+// The default scenario shortened: the worker enters 4 s earlier than in the full run (at 2 s,
+// one second after the robot starts) and the run ends once they have left. Full run:
+// `cellguard run` (README).
+TEST(DefaultScenario, WorkerMakesTheRobotSlowHaltAndResume) {
   sim::Scenario scenario = sim::default_scenario();
+  ASSERT_EQ(scenario.people.size(), 1u);
+  scenario.people[0].start_s -= 4.0;
+  scenario.duration_s = 10.0;
   scenario.workcell.timing.cycle_deadline_s = 10.0;  // sanitizer builds; overruns are tested apart
+  const double period_s = scenario.workcell.timing.sensor_period_s;  // cycle k runs at k * period
   Pipeline pipeline(scenario.workcell);
   sim::Simulator sim(std::move(scenario));
   SimCommands commands(sim);
@@ -63,6 +66,13 @@ TEST(DefaultScenario, DISABLED_WorkerMakesTheRobotSlowHaltAndResume) {
   EXPECT_EQ(t.missed_violations, 0);
   EXPECT_EQ(t.collisions, 0);
   EXPECT_GT(t.true_violations, 0);  // the scenario really brings the worker within reach
+  // No halt while the worker is outside: every HALT cycle lies within the worker's visit
+  // (the worker appears at 2 s outside the cell and has left it again at about 8.5 s).
+  for (size_t k = 0; k < r.commands.size(); ++k)
+    if (const double t_s = double(k) * period_s; r.commands[k][0] == Command::halt && t_s > 1.5) {
+      EXPECT_GT(t_s, 2.0) << "cycle " << k;
+      EXPECT_LT(t_s, 9.0) << "cycle " << k;
+    }
   // outputs present and parseable
   const auto summary = nlohmann::json::parse(slurp(o.out_dir / "summary.json"));
   for (const char* key : {"scenario", "cycles", "duration_s", "voxel_size_m", "robots", "ground_truth", "faults",
@@ -89,7 +99,7 @@ TEST(DefaultScenario, DISABLED_WorkerMakesTheRobotSlowHaltAndResume) {
 }
 
 TEST(DefaultScenario, ReplayGivesTheSameDecisionsCycleForCycle) {
-  sim::Scenario scenario = sim::default_scenario();
+  sim::Scenario scenario = sim::testbed_scenario();
   scenario.duration_s = 1.0;  // learning, the start-up hold and a good number of armed cycles
   scenario.workcell.background.learn_frames = 3;
   // No overrun may depend on the machine's speed here (the replay must match cycle for

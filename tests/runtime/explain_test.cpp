@@ -64,7 +64,7 @@ TEST(HidingPath, NoPathWhenTheCorridorIsSeenFreeOrTheFaceIsNotAnAccessFace) {
 // names the robot and either a path from an access face (its entry on that face's layer) or
 // none; while none is found, the explanation is retried once a second, not every cycle.
 TEST(Explain, TheDefaultCellsHoldIsExplainedOnceAndRetriedOnceASecond) {
-  sim::Scenario sc = sim::default_scenario();
+  sim::Scenario sc = sim::testbed_scenario();
   for (auto& s : sc.workcell.sensors) {
     s.width_px /= 4, s.height_px /= 4;
     s.intrinsics.fx /= 4, s.intrinsics.fy /= 4;

@@ -22,7 +22,7 @@ using namespace cellguard::runtime;
 namespace {
 
 WorkcellConfig small_workcell() {
-  WorkcellConfig cfg = sim::default_scenario().workcell;
+  WorkcellConfig cfg = sim::testbed_scenario().workcell;
   for (auto& s : cfg.sensors) {  // quarter resolution: the same geometry, 16x fewer rays
     s.width_px /= 4;
     s.height_px /= 4;
@@ -51,7 +51,7 @@ FaultRun run_with(const std::string& name, int cycles, int from, int to, std::fu
   if (config_hook) config_hook(cfg);
   // The default scenario's cell (closed pedestal, bins, screen, box) and robot program,
   // with nobody inside and the sensors at quarter resolution.
-  sim::Scenario scenario = sim::default_scenario();
+  sim::Scenario scenario = sim::testbed_scenario();
   scenario.workcell = cfg;
   scenario.people.clear();
   scenario.duration_s = cycles * cfg.timing.sensor_period_s;

@@ -13,7 +13,7 @@ using namespace cellguard::runtime;
 namespace {
 
 struct Fixture {
-  WorkcellConfig cfg = default_workcell();
+  WorkcellConfig cfg = testbed_workcell();
   CycleInput in;
   std::mt19937 rng{1};
   Fixture() {
@@ -112,7 +112,7 @@ TEST(FrameCheck, FrozenContentWithFreshTimestampIsAFault) {
 }
 
 TEST(FrameCheck, RobotStateChecks) {
-  const WorkcellConfig cfg = default_workcell();
+  const WorkcellConfig cfg = testbed_workcell();
   RobotSample s;
   EXPECT_TRUE(check_robot_state(cfg.robots[0], 6, s, 1.0, 0.05).has_value());
   s.present = true;

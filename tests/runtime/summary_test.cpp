@@ -22,7 +22,7 @@ CycleReport cycle(int k, Command c) {
 }  // namespace
 
 TEST(Summary, HaltWithinOneCycleIsNotLateAndMissesCount) {
-  const WorkcellConfig cfg = default_workcell();
+  const WorkcellConfig cfg = testbed_workcell();
   SummaryBuilder s(cfg, "t");
   // cycles 0-1 clear, 2-5 violation; HALT from cycle 3 (one cycle late: allowed); person
   // inside the danger zone at cycle 2 while still running -> one missed violation.
@@ -45,7 +45,7 @@ TEST(Summary, HaltWithinOneCycleIsNotLateAndMissesCount) {
 }
 
 TEST(Summary, EpisodeNeverHaltedIsLate) {
-  const WorkcellConfig cfg = default_workcell();
+  const WorkcellConfig cfg = testbed_workcell();
   SummaryBuilder s(cfg, "t");
   for (int k = 0; k < 6; ++k) {
     std::vector<RobotTruth> t(1);
@@ -59,10 +59,29 @@ TEST(Summary, EpisodeNeverHaltedIsLate) {
 }
 
 TEST(Summary, WithoutTruthGroundTruthIsNull) {
-  const WorkcellConfig cfg = default_workcell();
+  const WorkcellConfig cfg = testbed_workcell();
   SummaryBuilder s(cfg, "t");
   s.add(cycle(0, Command::run), nullptr);
   const auto j = nlohmann::json::parse(s.json());
   EXPECT_TRUE(j["ground_truth"].is_null());
   EXPECT_TRUE(j["latency_ms"].contains("total"));
+}
+
+TEST(Summary, StartUpHoldIsNeitherAHaltNorAFalseHalt) {
+  const WorkcellConfig cfg = testbed_workcell();
+  SummaryBuilder s(cfg, "t");
+  // cycles 0-2 learning, 3-4 held after learning, 5 released, 6 a halt with nobody near, 7 run
+  const Command cmd[] = {Command::halt, Command::halt, Command::halt, Command::halt,
+                         Command::halt, Command::run,  Command::halt, Command::run};
+  for (int k = 0; k < 8; ++k) {
+    CycleReport r = cycle(k, cmd[k]);
+    r.learning = k < 3;
+    std::vector<RobotTruth> t(1);
+    s.add(r, &t);
+  }
+  const auto j = nlohmann::json::parse(s.json());
+  EXPECT_NEAR(j["robots"]["ur10e"]["startup_hold_s"].get<double>(), 0.25, 1e-9);
+  EXPECT_NEAR(j["robots"]["ur10e"]["halted_s"].get<double>(), 0.05, 1e-9);
+  EXPECT_EQ(j["robots"]["ur10e"]["halts"], 1);
+  EXPECT_NEAR(j["ground_truth"]["halted_without_true_violation_s"].get<double>(), 0.05, 1e-9);
 }

@@ -204,7 +204,7 @@ TEST(CollisionCheck, AgreesWithMaterialisedZonesOnRandomScenes) {
 }
 
 TEST(ProtectiveSeparation, MapsConfigToIsoTerms) {
-  const WorkcellConfig cfg = default_workcell();  // C = 0.4 m
+  const WorkcellConfig cfg = testbed_workcell();  // C = 0.4 m
   const ProtectiveSeparation s = protective_separation(cfg.timing, cfg.people, {1.0, -1.0, 0.02});
   // T_r = 0.05 + 0.10, T_s = 0.25.
   EXPECT_NEAR(s.S_h_m, 1.6 * 0.40, 1e-12);

@@ -51,7 +51,7 @@ TEST(ZoneRadius, IsConservativeAtExactMultiples) {
   EXPECT_TRUE(exact.covers(196));
   EXPECT_FALSE(exact.covers(197));
   EXPECT_EQ(exact.reach_vox(), 15);
-  EXPECT_NEAR(safety_radius_m(default_workcell().people, default_workcell().timing), 1.6 * 0.4 + 0.4 + 0.05, 1e-12);
+  EXPECT_NEAR(safety_radius_m(testbed_workcell().people, testbed_workcell().timing), 1.6 * 0.4 + 0.4 + 0.05, 1e-12);
 }
 
 TEST(SafetyZone, MaterializeMatchesReference) {
@@ -110,7 +110,7 @@ TEST(SafetyZone, IsExactlyTheCubeDilationByR) {
 // voxels at the start; and the collision check (a one-voxel danger zone where the point
 // ends up) always reports the intrusion.
 void moving_person_stays_inside(double voxel_m, int cases, uint32_t seed) {
-  const WorkcellConfig cfg = default_workcell();
+  const WorkcellConfig cfg = testbed_workcell();
   const double reach_m = cfg.people.max_speed_m_s * cfg.timing.danger_horizon_s();
   const GridGeometry g(Vec3d(-1.2, -1.2, 0.0), Vec3d(1.2, 1.2, 2.4), voxel_m);
   const CollisionChecker checker(cfg.timing, cfg.people, voxel_m);

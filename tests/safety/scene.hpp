@@ -25,7 +25,7 @@ void for_voxels_near(const GridGeometry& g, const Vec3d& lo_m, const Vec3d& hi_m
 // geometric tests lay their distances out for that radius (the default C is checked by
 // ProtectiveSeparation.MapsConfigToIsoTerms and the zones eval).
 inline WorkcellConfig default_cell_without_allowance() {
-  WorkcellConfig cfg = default_workcell();
+  WorkcellConfig cfg = testbed_workcell();
   cfg.people.intrusion_allowance_m = 0.0;
   return cfg;
 }

@@ -11,7 +11,7 @@ namespace {
 
 // The default workcell with only its first range camera, moved to look straight down.
 WorkcellConfig one_downward_tof(double height_m) {
-  WorkcellConfig cfg = default_workcell();
+  WorkcellConfig cfg = testbed_workcell();
   SensorConfig s = cfg.sensors.front();
   EXPECT_EQ(s.modality, Modality::range);
   s.T_world_sensor = look_at(Vec3d(0, 0, height_m), Vec3d(0, 0, 0), Vec3d::UnitY());
@@ -55,7 +55,7 @@ TEST(FloorBand, TiltedViewScalesWithTheRayComponent) {
 // The shipped layouts: the paper's testbed band stays below its 0.1 m clearance; the
 // wide-angle examples set their clearance above their (wider, stereo) bands.
 TEST(FloorBand, ShippedWorkcellsSetTheClearanceAboveTheBand) {
-  const WorkcellConfig def = default_workcell();
+  const WorkcellConfig def = testbed_workcell();
   EXPECT_LT(floor_hit_band(def).max_m, def.people.floor_clearance_m);
   for (const char* f : {"examples/wide_fov/workcell.yaml", "examples/wide_fov/high_mount_workcell.yaml"}) {
     const WorkcellConfig cfg = load_workcell_file(std::filesystem::path(CELLGUARD_SOURCE_DIR) / f);

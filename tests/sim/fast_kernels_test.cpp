@@ -14,7 +14,7 @@ namespace cellguard::sim {
 namespace {
 
 TEST(Scene, SplitTraceGivesTheSameHitAsTheFullScene) {
-  Simulator sim(default_scenario(), SimulatorOptions{false, false});
+  Simulator sim(testbed_scenario(), SimulatorOptions{false, false});
   const World& world = sim.world();
   int hits = 0, dynamic_hits = 0;
   for (double t : {9.0, 14.0, 14.5}) {
@@ -67,11 +67,11 @@ void expect_same_frames(const Scenario& sc, std::initializer_list<double> times)
 }
 
 TEST(Cameras, FastRenderersGiveTheReferenceFramesBitForBit) {
-  expect_same_frames(default_scenario(), {9.0, 14.0, 14.5});
+  expect_same_frames(testbed_scenario(), {9.0, 14.0, 14.5});
 }
 
 TEST(Cameras, FastRenderersGiveTheReferenceFramesWithInterferenceAndWithoutBlur) {
-  Scenario sc = default_scenario();
+  Scenario sc = testbed_scenario();
   sc.artifacts.interference = true;
   expect_same_frames(sc, {14.0});
   sc.artifacts.interference = false;

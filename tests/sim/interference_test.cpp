@@ -11,7 +11,7 @@ namespace cellguard::sim {
 namespace {
 
 int corrupted_pixels(bool interference, double phase_sw_s) {
-  Scenario sc = default_scenario();
+  Scenario sc = testbed_scenario();
   sc.people.clear();
   sc.artifacts = test::no_artifacts();
   sc.artifacts.interference = interference;

@@ -253,7 +253,7 @@ namespace {
 // the default scenario with the worker at the robot. Pixels with a discontinuity must still
 // be sub-sampled, and the flat share is large (that is where the time is saved).
 TEST(RangeCamera, PixelsRenderedFromTheirCentreMatchTheirWholeFootprint) {
-  Scenario sc = default_scenario();
+  Scenario sc = testbed_scenario();
   sc.artifacts.noise = false;
   Simulator sim(sc, SimulatorOptions{false, false});
   DepthFrame f;

@@ -21,10 +21,29 @@ std::string error_of(const std::string& yaml) {
   return "";
 }
 
-const char* kBase = "version: 1\nworkcell: default\n";
+const char* kBase = "version: 1\nworkcell: testbed\n";
 
 TEST(Scenario, DefaultLoads) {
   const Scenario s = default_scenario();
+  EXPECT_EQ(s.name, "default");
+  EXPECT_EQ(s.workcell.name, "default");
+  EXPECT_EQ(s.workcell.sensors.size(), 18u);
+  EXPECT_EQ(s.workcell.fixtures.size(), 4u);
+  ASSERT_EQ(s.workcell.robots.size(), 1u);
+  EXPECT_EQ(s.workcell.robots[0].id, "ur5e");
+  EXPECT_EQ(s.programs.size(), 1u);
+  EXPECT_EQ(s.people.size(), 1u);
+  EXPECT_EQ(s.people[0].clothing.name, "navy_uniform");
+  // The CLI's names: "" and "default" are this scenario, "testbed" the paper's.
+  EXPECT_EQ(scenario_by_name("").name, "default");
+  EXPECT_EQ(scenario_by_name("default").workcell.sensors.size(), 18u);
+  EXPECT_EQ(scenario_by_name("testbed").name, "testbed");
+}
+
+TEST(Scenario, TestbedLoads) {
+  const Scenario s = testbed_scenario();
+  EXPECT_EQ(s.name, "testbed");
+  EXPECT_EQ(s.workcell.robots[0].id, "ur10e");
   EXPECT_EQ(s.workcell.sensors.size(), 4u);
   EXPECT_EQ(s.programs.size(), 1u);
   EXPECT_EQ(s.people.size(), 1u);

@@ -9,7 +9,7 @@ namespace cellguard::sim::test {
 // robot; optionally a smaller image (same field of view) to keep tests fast.
 inline WorkcellConfig one_sensor_cell(const std::string& sensor_id, const Vec3d& eye, const Vec3d& target,
                                       double image_scale = 1.0) {
-  WorkcellConfig wc = default_workcell();
+  WorkcellConfig wc = testbed_workcell();
   const int i = wc.sensor_index(sensor_id);
   SensorConfig s = wc.sensors[size_t(i)];
   s.T_world_sensor = look_at(eye, target);

@@ -14,16 +14,16 @@ namespace {
 TEST(Simulator, SameSeedGivesBitIdenticalFramesWhateverTheThreadCount) {
   std::vector<DepthFrame> a(4), b(4), c(4);
   {
-    Simulator sim(default_scenario());
+    Simulator sim(testbed_scenario());
     for (int s = 0; s < 4; ++s) sim.render_frame(s, 12.3, 369, a[size_t(s)]);
   }
   {
     tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
-    Simulator sim(default_scenario());
+    Simulator sim(testbed_scenario());
     for (int s = 0; s < 4; ++s) sim.render_frame(s, 12.3, 369, b[size_t(s)]);
   }
   {
-    Scenario sc = default_scenario();
+    Scenario sc = testbed_scenario();
     sc.seed = 2;
     Simulator sim(std::move(sc));
     for (int s = 0; s < 4; ++s) sim.render_frame(s, 12.3, 369, c[size_t(s)]);
@@ -36,7 +36,7 @@ TEST(Simulator, SameSeedGivesBitIdenticalFramesWhateverTheThreadCount) {
 }
 
 TEST(Simulator, DeliversTheLatestFrameCapturedAtOrBeforeTheCycle) {
-  Scenario sc = default_scenario();
+  Scenario sc = testbed_scenario();
   sc.duration_s = 0.5;
   sc.people.clear();
   sc.clocks[1].clock_offset_s = 0.004;
@@ -75,7 +75,7 @@ TEST(Simulator, DeliversTheLatestFrameCapturedAtOrBeforeTheCycle) {
 }
 
 TEST(Simulator, GroundTruthLabelsAgreeWithDepth) {
-  Scenario sc = default_scenario();
+  Scenario sc = testbed_scenario();
   sc.artifacts = test::no_artifacts();
   Simulator sim(std::move(sc));
   const World& world = sim.world();
@@ -131,7 +131,7 @@ namespace cellguard::sim {
 namespace {
 
 TEST(DefaultScenario, APersonBehindTheScreenIsInvisibleToEverySensor) {
-  Scenario sc = default_scenario();
+  Scenario sc = testbed_scenario();
   sc.people.clear();
   // People standing all over the booth behind the U-shaped screen, one crouching in it.
   int id = 0;
@@ -162,7 +162,7 @@ TEST(DefaultScenario, APersonBehindTheScreenIsInvisibleToEverySensor) {
 }
 
 TEST(DefaultScenario, RobotProgramStaysWithinTheModelLimits) {
-  Simulator sim(default_scenario(), SimulatorOptions{false, false});
+  Simulator sim(testbed_scenario(), SimulatorOptions{false, false});
   const RobotModel& model = sim.world().robots()[0];
   std::vector<double> q(6), qd(6);
   for (double t = 0; t < 30; t += 0.01) {
