@@ -136,7 +136,7 @@ class SafetyCycle {
   double last_time_s_ = 0.0;
   bool has_last_time_ = false;
   bool stages_ok_ = true;
-  double warm_up_ms_ = 0;  // this cycle's warm_up_armed_stages(), not held against the deadline
+  double startup_ms_ = 0;  // this cycle's end of learning and warm-up, not held against the deadline
   StageHook hook_;
 };
 

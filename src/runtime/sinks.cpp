@@ -1,6 +1,9 @@
 #include "runtime/sinks.hpp"
 
 #include <algorithm>
+#include <map>
+#include <string>
+#include <vector>
 
 #include <fmt/format.h>
 #include <unistd.h>
@@ -67,6 +70,15 @@ std::string explain_line(const HidingPath& h) {
                      via.empty() ? "" : ", via ", via);
 }
 
+// "a", or "(3: a, b, c)"; at most six names.
+std::string source_list(const std::vector<std::string>& sources) {
+  if (sources.size() == 1) return sources[0];
+  std::string names;
+  for (size_t i = 0; i < sources.size() && i < 6; ++i) names += (i ? ", " : "") + sources[i];
+  if (sources.size() > 6) names += ", ...";
+  return fmt::format("({}: {})", sources.size(), names);
+}
+
 }  // namespace
 
 std::vector<std::string> EventLog::add(const CycleReport& r, std::span<const std::optional<HidingPath>> explain) {
@@ -103,8 +115,12 @@ std::vector<std::string> EventLog::add(const CycleReport& r, std::span<const std
     out_ << e.dump() << "\n";
     lines.push_back(fmt::format("{:8.2f} s  {:<10} {}", r.time_s, cfg_.robots[i].id, explain_line(*explain[i])));
   }
-  // Faults: an event at onset and one when cleared, not one per cycle.
+  // Faults: an event at onset and one when cleared, not one per cycle. The console groups a
+  // cycle's onsets by kind and reason, and its clearings by kind (at start-up every sensor
+  // whose first frame is still to come is one missing_frame fault).
   std::map<std::string, double> now;
+  std::map<std::pair<std::string, std::string>, std::vector<std::string>> onsets;  // (kind, reason) -> sources
+  std::map<std::string, std::vector<std::string>> cleared;                         // kind -> sources
   for (const Fault& f : r.faults) {
     const std::string key = fmt::format("{}/{}", to_string(f.kind), f.source);
     now[key] = r.time_s;
@@ -115,7 +131,7 @@ std::vector<std::string> EventLog::add(const CycleReport& r, std::span<const std
                             {"kind", to_string(f.kind)}, {"source", f.source}, {"reason", f.reason}})
                 .dump()
          << "\n";
-    lines.push_back(fmt::format("{:8.2f} s  FAULT {} {}: {}", r.time_s, to_string(f.kind), f.source, f.reason));
+    onsets[{std::string(to_string(f.kind)), f.reason}].push_back(f.source);
     active_faults_[key] = r.time_s;
   }
   for (auto it = active_faults_.begin(); it != active_faults_.end();) {
@@ -127,9 +143,14 @@ std::vector<std::string> EventLog::add(const CycleReport& r, std::span<const std
                             {"duration_s", r.time_s - it->second}})
                 .dump()
          << "\n";
-    lines.push_back(fmt::format("{:8.2f} s  fault cleared: {}", r.time_s, it->first));
+    const size_t slash = it->first.find('/');
+    cleared[it->first.substr(0, slash)].push_back(it->first.substr(slash + 1));
     it = active_faults_.erase(it);
   }
+  for (const auto& [what, sources] : onsets)
+    lines.push_back(fmt::format("{:8.2f} s  FAULT {} {}: {}", r.time_s, what.first, source_list(sources), what.second));
+  for (const auto& [kind, sources] : cleared)
+    lines.push_back(fmt::format("{:8.2f} s  fault cleared: {} {}", r.time_s, kind, source_list(sources)));
   out_.flush();
   return lines;
 }

@@ -34,6 +34,8 @@ class World {
   // Names of the static-object labels: scenario objects, then "floor" and "frame".
   const std::vector<std::string>& object_names() const { return object_names_; }
 
+  // Robot r's program (an empty trajectory when it has none; dof() == 0).
+  const JointTrajectory& trajectory(int robot) const { return trajectories_[size_t(robot)]; }
   // True joint state of robot r at time t (q, qd: dof entries). Allocation-free.
   void robot_state(int robot, double t_s, std::span<double> q, std::span<double> qd) const;
   // Closed loop: from t_s on, robot r's program advances at `speed_factor` (1 run, 0 halt),

@@ -4,16 +4,21 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
 
+#include "background/test_helpers.hpp"
 #include "io/recording.hpp"
 #include "runtime/run.hpp"
 #include "sim/scenario.hpp"
 #include "sim/simulator.hpp"
+#include "sim/world.hpp"
 
 using namespace cellguard;
 using namespace cellguard::runtime;
@@ -29,6 +34,10 @@ class SimCommands : public RobotCommandSink {
   sim::Simulator& sim_;
 };
 
+// Per-voxel ground truth (people, robots) but no per-pixel label images: nothing here reads
+// them, and rendering them is a tenth of the sanitizer run.
+const sim::SimulatorOptions kNoTruthImages{.ground_truth = true, .truth_images = false};
+
 std::string slurp(const std::filesystem::path& p) {
   std::ifstream in(p);
   std::stringstream ss;
@@ -38,18 +47,23 @@ std::string slurp(const std::filesystem::path& p) {
 
 }  // namespace
 
-// The default scenario shortened: the worker enters 4 s earlier than in the full run (at 2 s,
-// one second after the robot starts) and the run ends once they have left. Full run:
-// `cellguard run` (README).
+// The default scenario shortened (18 sensors rendered a cycle are slow under the sanitizers):
+// the worker appears 4.5 s earlier than in the full run (at 1.5 s, just after the robot
+// starts), reaches towards it for 1 s instead of 3 s, and the run ends once they have left.
+// Full run: `cellguard run` (README).
 TEST(DefaultScenario, WorkerMakesTheRobotSlowHaltAndResume) {
   sim::Scenario scenario = sim::default_scenario();
   ASSERT_EQ(scenario.people.size(), 1u);
-  scenario.people[0].start_s -= 4.0;
-  scenario.duration_s = 10.0;
+  scenario.people[0].start_s -= 4.5;
+  bool reach = false;
+  for (auto& segment : scenario.people[0].segments)
+    if (segment.action == sim::Action::reach) segment.duration_s = 1.0, reach = true;
+  ASSERT_TRUE(reach);
+  scenario.duration_s = 7.5;
   scenario.workcell.timing.cycle_deadline_s = 10.0;  // sanitizer builds; overruns are tested apart
   const double period_s = scenario.workcell.timing.sensor_period_s;  // cycle k runs at k * period
   Pipeline pipeline(scenario.workcell);
-  sim::Simulator sim(std::move(scenario));
+  sim::Simulator sim(std::move(scenario), kNoTruthImages);
   SimCommands commands(sim);
   RunOptions o;
   o.out_dir = std::filesystem::temp_directory_path() / ("cg_default_scenario_" + std::to_string(::getpid()));
@@ -66,12 +80,13 @@ TEST(DefaultScenario, WorkerMakesTheRobotSlowHaltAndResume) {
   EXPECT_EQ(t.missed_violations, 0);
   EXPECT_EQ(t.collisions, 0);
   EXPECT_GT(t.true_violations, 0);  // the scenario really brings the worker within reach
-  // No halt while the worker is outside: every HALT cycle lies within the worker's visit
-  // (the worker appears at 2 s outside the cell and has left it again at about 8.5 s).
+  // No halt while the worker is outside: after start-up (RUN from 1.05 s) every HALT cycle
+  // lies within the worker's visit (they appear outside the cell at 1.5 s and have left it
+  // again at about 6.5 s).
   for (size_t k = 0; k < r.commands.size(); ++k)
-    if (const double t_s = double(k) * period_s; r.commands[k][0] == Command::halt && t_s > 1.5) {
-      EXPECT_GT(t_s, 2.0) << "cycle " << k;
-      EXPECT_LT(t_s, 9.0) << "cycle " << k;
+    if (const double t_s = double(k) * period_s; r.commands[k][0] == Command::halt && t_s > 1.2) {
+      EXPECT_GT(t_s, 1.5) << "cycle " << k;
+      EXPECT_LT(t_s, 6.5) << "cycle " << k;
     }
   // outputs present and parseable
   const auto summary = nlohmann::json::parse(slurp(o.out_dir / "summary.json"));
@@ -96,6 +111,58 @@ TEST(DefaultScenario, WorkerMakesTheRobotSlowHaltAndResume) {
   EXPECT_TRUE(std::filesystem::exists(o.out_dir / "timeline.png"));
   EXPECT_TRUE(std::filesystem::exists(o.out_dir / "background.bin"));
   EXPECT_FALSE(std::filesystem::is_empty(o.out_dir / "pictures"));
+}
+
+// Nobody inside: the robot goes through its whole program (pick in bin_a, place in bin_b
+// and back) and is never slowed or halted after start-up, and no foreground component of
+// N_p voxels or more appears (issue 5: the robot alone makes no person; the largest
+// component is printed).
+TEST(DefaultScenario, NobodyInsideTheRobotRunsItsWholeProgram) {
+  sim::Scenario scenario = sim::default_scenario();
+  scenario.people.clear();
+  scenario.workcell.timing.cycle_deadline_s = 10.0;  // sanitizer builds; overruns are tested apart
+  const int n_p = scenario.workcell.people.min_blob_voxels;
+  const double period_s = scenario.workcell.timing.sensor_period_s;
+  Pipeline pipeline(scenario.workcell);
+  sim::Simulator sim(std::move(scenario), kNoTruthImages);
+  SimCommands commands(sim);
+  // Up to the end of the first whole program cycle (the lead-in from the home pose first).
+  const sim::JointTrajectory& program = sim.world().trajectory(0);
+  ASSERT_GT(program.dof(), 0);
+  const double program_s = program.cycle_s(), end_s = program.cycle_start_s() + program_s + 0.2;
+  RunOptions o;
+  o.max_cycles = int(std::ceil(end_s / period_s));
+  o.out_dir = std::filesystem::temp_directory_path() / ("cg_default_empty_" + std::to_string(::getpid()));
+  o.quiet = true;
+  o.pictures = false;
+  int64_t largest = 0;
+  int armed = 0, big = 0;
+  bool closed_inside_background = false;
+  o.cycle_hook = [&](const SafetyCycle& c, const CycleReport& r) {
+    if (r.learning) return;
+    if (armed++ == 0) {
+      // Issue 5: the insides of the closed crate and of the robot's pedestal are background
+      // (declared fixtures in this cell), and the open floor beside them is not.
+      const BitGrid& bg = c.background()->background();
+      const GridGeometry& g = bg.geometry();
+      closed_inside_background = bg.test(g.voxel_of(Vec3d(-1.25, 1.3, 0.3))) &&
+                                 bg.test(g.voxel_of(Vec3d(-0.3, 0.0, 0.3))) &&
+                                 !bg.test(g.voxel_of(Vec3d(0.5, -0.8, 0.5)));
+    }
+    largest = std::max(largest, background::testing::largest_component(c.foreground().all));
+    big += !c.components().empty();
+  };
+  const RunResult r = run_safety(pipeline, sim, &sim, &commands, o);
+  std::printf("nobody inside: %d armed cycles over %.2f s of program, largest foreground component %ld voxels (N_p %d)\n",
+              armed, program_s, long(largest), n_p);
+  EXPECT_GT(armed, int(program_s / period_s));
+  EXPECT_TRUE(closed_inside_background);
+  EXPECT_EQ(big, 0);
+  EXPECT_LT(largest, n_p);
+  ASSERT_EQ(r.totals.size(), 1u);
+  EXPECT_EQ(r.totals[0].halts, 0);
+  EXPECT_EQ(r.totals[0].slows, 0);
+  EXPECT_EQ(r.totals[0].halted_s, 0.0);
 }
 
 TEST(DefaultScenario, ReplayGivesTheSameDecisionsCycleForCycle) {

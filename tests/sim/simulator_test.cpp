@@ -130,7 +130,7 @@ TEST(Simulator, GroundTruthLabelsAgreeWithDepth) {
 namespace cellguard::sim {
 namespace {
 
-TEST(DefaultScenario, APersonBehindTheScreenIsInvisibleToEverySensor) {
+TEST(TestbedScenario, APersonBehindTheScreenIsInvisibleToEverySensor) {
   Scenario sc = testbed_scenario();
   sc.people.clear();
   // People standing all over the booth behind the U-shaped screen, one crouching in it.

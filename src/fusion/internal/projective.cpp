@@ -310,45 +310,86 @@ void integrate_block(const FusionModel& m, const Kernel& k, int sensor, int64_t 
   state = uint8_t(BlockState::mixed);
 }
 
-// Marks the voxels along pixel row v's hit bands occupied. Rows of one sensor run in
-// parallel and may store the same value into one voxel: relaxed atomic stores. (Tried
-// and dropped: samples over arrays of 8 lanes, and skipping stores that repeat the
-// previous voxel; both were slower, the second from unpredictable branches.)
-void splat_row(const FusionModel& m, int sensor, int v, SensorBuffers& buf) {
-  const SensorFusionModel& s = m.sensor(sensor);
-  const GridGeometry& g = m.grid();
-  const float inv_vs = float(1.0 / g.voxel_size_m());
-  const Vec3f eye_g = (s.eye_world_m - g.origin_m().cast<float>()) * inv_vs;
-  const Eigen::Matrix3f Rg = s.R_world_sensor * inv_vs;  // sensor ray -> grid units
-  const Vec3f row_base = Rg.col(1) * ((float(v) - s.cy) / s.fy) + Rg.col(2);
-  const Vec3f du = Rg.col(0) / s.fx;
-  const int nx = g.nx(), ny = g.ny(), nz = g.nz();
-  const int shift = m.block_shift();
-  const int64_t bdx = m.block_dims().x(), bdy = m.block_dims().y();
-  const float* depth = buf.depth_m.data() + int64_t(v) * s.width;
-  int8_t* ev = buf.evidence.data();
-  uint8_t* states = buf.block_state.data();
-  const int8_t occ = s.occupied_units;
-  auto mark = [&](int x, int y, int z) {
-    std::atomic_ref<int8_t>(ev[g.index(x, y, z)]).store(occ, std::memory_order_relaxed);
+// Marks the voxels along pixel row v's hit bands occupied (the reference twin of
+// splat_row_fast). Rows of one sensor run in parallel and may store the same value into
+// one voxel: relaxed atomic stores. (Tried and dropped: samples over arrays of 8 lanes, and
+// skipping stores that repeat the previous voxel; both were slower, the second from
+// unpredictable branches.)
+struct SplatRow {
+  const SensorFusionModel& s;
+  const GridGeometry& g;
+  Vec3f eye_g, row_base, du;
+  int shift;
+  int64_t bdx, bdy;
+  const float* depth;
+  int8_t* ev;
+  uint8_t* states;
+
+  SplatRow(const FusionModel& m, int sensor, int v, SensorBuffers& buf)
+      : s(m.sensor(sensor)), g(m.grid()), shift(m.block_shift()), bdx(m.block_dims().x()), bdy(m.block_dims().y()),
+        depth(buf.depth_m.data() + int64_t(v) * m.sensor(sensor).width), ev(buf.evidence.data()),
+        states(buf.block_state.data()) {
+    const float inv_vs = float(1.0 / g.voxel_size_m());
+    eye_g = (s.eye_world_m - g.origin_m().cast<float>()) * inv_vs;
+    const Eigen::Matrix3f Rg = s.R_world_sensor * inv_vs;  // sensor ray -> grid units
+    row_base = Rg.col(1) * ((float(v) - s.cy) / s.fy) + Rg.col(2);
+    du = Rg.col(0) / s.fx;
+  }
+  // Sample i of n along the band [d - b, d + b] of ray r (grid units per metre of depth).
+  void mark_sample(const Vec3f& r, float t0, float dz, int i) const {
+    const Vec3f p = eye_g + r * (t0 + dz * float(i));
+    const int x = int(std::floor(p.x())), y = int(std::floor(p.y())), z = int(std::floor(p.z()));
+    if (unsigned(x) >= unsigned(g.nx()) || unsigned(y) >= unsigned(g.ny()) || unsigned(z) >= unsigned(g.nz())) return;
+    std::atomic_ref<int8_t>(ev[g.index(x, y, z)]).store(s.occupied_units, std::memory_order_relaxed);
     const int64_t blk = (x >> shift) + bdx * ((y >> shift) + bdy * (z >> shift));
     std::atomic_ref<uint8_t>(states[blk]).store(uint8_t(BlockState::mixed), std::memory_order_relaxed);
-  };
-  for (int u = 0; u < s.width; ++u) {
-    const float d = depth[u];
+  }
+};
+
+void splat_row(const FusionModel& m, int sensor, int v, SensorBuffers& buf) {
+  const SplatRow row(m, sensor, v, buf);
+  for (int u = 0; u < row.s.width; ++u) {
+    const float d = row.depth[u];
     if (!(d > 0.0f)) continue;
-    const Vec3f r = row_base + du * (float(u) - s.cx);  // grid units per metre of depth
-    const float b = s.band(d);
+    const Vec3f r = row.row_base + row.du * (float(u) - row.s.cx);
+    const float b = row.s.band(d);
     // Samples along [d - b, d + b] at most one voxel apart (a voxel the band only clips
     // at a corner may be missed; the ray-cast reference marks it).
     const float len = 2.0f * b * r.norm();
     const int n = int(len) + 2;
     const float dz = 2.0f * b / float(n - 1);
-    for (int i = 0; i < n; ++i) {
-      const Vec3f p = eye_g + r * (d - b + dz * float(i));
-      const int x = int(std::floor(p.x())), y = int(std::floor(p.y())), z = int(std::floor(p.z()));
-      if (unsigned(x) >= unsigned(nx) || unsigned(y) >= unsigned(ny) || unsigned(z) >= unsigned(nz)) continue;
-      mark(x, y, z);
+    for (int i = 0; i < n; ++i) row.mark_sample(r, d - b, dz, i);
+  }
+}
+
+// The same samples, the per-pixel set-up (ray, band, sample count and spacing: a square
+// root and a division per pixel) written over arrays of a chunk of the row so that it
+// vectorises, then the samples. With 14 stereo cameras (2.3 M pixels a cycle) the set-up
+// dominated. Same floats as splat_row: tests/fusion/fusion_fast_kernels_test.cpp.
+void splat_row_fast(const FusionModel& m, int sensor, int v, SensorBuffers& buf) {
+  const SplatRow row(m, sensor, v, buf);
+  const SensorFusionModel& s = row.s;
+  constexpr int kChunk = 128;
+  alignas(32) float rx[kChunk], ry[kChunk], rz[kChunk], t0[kChunk], dz[kChunk], band[kChunk];
+  alignas(32) int count[kChunk];
+  for (int u0 = 0; u0 < s.width; u0 += kChunk) {
+    const int len_px = std::min(kChunk, s.width - u0);
+    const float* depth = row.depth + u0;
+    for (int k = 0; k < len_px; ++k) band[k] = depth[k] > 0.0f ? s.band(depth[k]) : 0.0f;
+    for (int k = 0; k < len_px; ++k) {
+      const float f = float(u0 + k) - s.cx;
+      const Vec3f r = row.row_base + row.du * f;
+      const float b = band[k];
+      const float len = 2.0f * b * r.norm();
+      const int n = int(len) + 2;
+      rx[k] = r.x(), ry[k] = r.y(), rz[k] = r.z();
+      t0[k] = depth[k] - b;
+      dz[k] = 2.0f * b / float(n - 1);
+      count[k] = depth[k] > 0.0f ? n : 0;
+    }
+    for (int k = 0; k < len_px; ++k) {
+      const Vec3f r(rx[k], ry[k], rz[k]);
+      for (int i = 0; i < count[k]; ++i) row.mark_sample(r, t0[k], dz[k], i);
     }
   }
 }
@@ -420,7 +461,10 @@ void integrate_projective(const FusionModel& m, std::span<const int> active, Fus
     for (int64_t t = r.begin(); t != r.end(); ++t) {
       while (t >= row_start[a + 1]) ++a;
       const int sensor = active[a];
-      splat_row(m, sensor, int(t - row_start[a]), buffers.sensors[size_t(sensor)]);
+      if (opt.fast_kernels)
+        splat_row_fast(m, sensor, int(t - row_start[a]), buffers.sensors[size_t(sensor)]);
+      else
+        splat_row(m, sensor, int(t - row_start[a]), buffers.sensors[size_t(sensor)]);
     }
   });
 }
