@@ -1,5 +1,6 @@
-// Simulated-scene tests on the default scenario (simulator -> fusion -> classify -> robot
-// posing -> background stage), the issue's "Done when" list.
+// Simulated-scene tests on the paper testbed scenario (simulator -> fusion -> classify ->
+// robot posing -> background stage), the issue's "Done when" list. On the default cell the
+// same criteria run in tests/runtime/default_scenario_test.cpp.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -16,7 +17,7 @@ namespace {
 
 using testing::SimPipeline;
 
-// The default scenario with its worker replaced by a person standing behind the screen
+// The testbed scenario with its worker replaced by a person standing behind the screen
 // from the start (invisible to every sensor), and a short learning phase.
 sim::Scenario scene_with_hidden_person() {
   sim::Scenario s = sim::testbed_scenario();
@@ -99,7 +100,9 @@ class SimScene : public ::testing::Test {
 };
 std::unique_ptr<SimScene::Run> SimScene::run_;
 
-// Disabled: fails on the default layout (issue 5 open). Measured in session 5 with 3 and 10
+// Disabled: fails on the testbed layout (it passes on the default cell, whose crate and
+// pedestal are declared fixtures: DefaultScenario.NobodyInsideTheRobotRunsItsWholeProgram).
+// Measured in session 5 with 3 and 10
 // learning frames: the crate's south face near the SW sensor (about (-1.3, -1.58, 0.38)) lies
 // below every sensor's view cone, and the pedestal's east face (about (0.23, 0.0, 0.28)) is
 // hidden behind the stands, so both interiors are reachable through an unseen face and are
@@ -119,8 +122,9 @@ TEST_F(SimScene, PersonHiddenBehindTheScreenIsForegroundWhereTheyStand) {
   EXPECT_GE(run_->person_in_fg, 0.95);
 }
 
-// Disabled: fails on the default layout (issue 5 open; the robot is held in the empty cell,
-// README "Known state"). Measured in session 5: the largest foreground component within
+// Disabled: fails on the testbed layout, where the robot is held in the empty cell
+// (docs/runtime.md); on the default cell the largest component is 7 voxels
+// (DefaultScenario.NobodyInsideTheRobotRunsItsWholeProgram). Measured in session 5: the largest foreground component within
 // 0.5 m of the robot is about 11,500 voxels (the unknown space around the pedestal and the
 // stands, accessible through the unseen faces above).
 TEST_F(SimScene, DISABLED_RobotAloneMakesNoForegroundBlobNearIt) {
