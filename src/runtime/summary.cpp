@@ -36,23 +36,30 @@ void SummaryBuilder::add(const CycleReport& r, const std::vector<RobotTruth>* tr
     unknown_share_sum_ += r.unknown_share;
     possibly_person_sum_ += double(r.possibly_person_voxels);
   }
+  if (r.learning) learning_end_s_ = -1.0;
+  else if (learning_end_s_ < 0) learning_end_s_ = r.time_s;
   for (size_t i = 0; i < totals_.size() && i < r.robots.size(); ++i) {
     RobotTotals& t = totals_[i];
     const Command c = r.robots[i].command;
-    // Start-up: learning, then the hold until the robot is first released. That hold is no
-    // false halt (nobody is in the cell, and the robot has not started yet).
+    // Start-up: learning, then the resume hold (safety.resume_hold_s; the release comes in
+    // the cycle after it) before the robot can first be released. That hold is no false
+    // halt: the robot has not started yet. A robot still held after it is held for a reason,
+    // and that counts as halted.
     if (!r.learning && c != Command::halt) t.released = true;
-    const bool startup = r.learning || !t.released;
+    const bool startup =
+        r.learning || (!t.released && r.time_s < learning_end_s_ + cfg_.safety.resume_hold_s + dt - 1e-9);
     if (startup) {
       t.learning_s += dt;
     } else {
       if (c == Command::halt) t.halted_s += dt;
       if (c == Command::slow) t.slowed_s += dt;
-      if (!t.seen || c != t.last) {
+      // A HALT that outlasts the start-up hold is a halt of its own.
+      if (!t.seen || c != t.last || t.in_startup) {
         if (c == Command::halt) ++t.halts;
         if (c == Command::slow) ++t.slows;
       }
     }
+    t.in_startup = startup;
     t.last = c;
     t.seen = true;
     if (!truth || i >= truth->size()) continue;

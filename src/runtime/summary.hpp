@@ -38,8 +38,8 @@ class SummaryBuilder {
 
   struct RobotTotals {
     int halts = 0, slows = 0;
-    // learning_s: start-up (learning, then held until first released); halted_s and
-    // slowed_s count the time after it.
+    // learning_s: start-up (learning, then the resume hold until first released); halted_s
+    // and slowed_s count the time after it.
     double halted_s = 0, slowed_s = 0, learning_s = 0;
     int true_violations = 0, missed_violations = 0, collisions = 0;
     int violation_episodes = 0, late_halts = 0, max_halt_delay_cycles = 0;
@@ -52,6 +52,7 @@ class SummaryBuilder {
     Command last = Command::run;
     bool seen = false;
     bool released = false;  // commanded RUN or SLOW once since learning ended
+    bool in_startup = false;  // the last cycle was part of the start-up
   };
   const std::vector<RobotTotals>& totals() const { return totals_; }
   bool has_truth() const { return has_truth_; }
@@ -70,6 +71,7 @@ class SummaryBuilder {
   LatencyStats latency_;
   int cycles_ = 0;
   double duration_s_ = 0;
+  double learning_end_s_ = -1.0;  // time of the first cycle after learning; < 0 while learning
   bool has_truth_ = false;
   int fault_events_ = 0;
   int fault_cycles_ = 0;

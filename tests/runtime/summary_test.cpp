@@ -85,3 +85,20 @@ TEST(Summary, StartUpHoldIsNeitherAHaltNorAFalseHalt) {
   EXPECT_EQ(j["robots"]["ur10e"]["halts"], 1);
   EXPECT_NEAR(j["ground_truth"]["halted_without_true_violation_s"].get<double>(), 0.05, 1e-9);
 }
+
+TEST(Summary, ARobotNeverReleasedIsHaltedAfterTheResumeHold) {
+  const WorkcellConfig cfg = testbed_workcell();  // safety.resume_hold_s 0.5
+  SummaryBuilder s(cfg, "t");
+  for (int k = 0; k < 23; ++k) {  // 3 learning cycles, then 20 held ones (1 s)
+    CycleReport r = cycle(k, Command::halt);
+    r.learning = k < 3;
+    std::vector<RobotTruth> t(1);
+    s.add(r, &t);
+  }
+  const auto j = nlohmann::json::parse(s.json());
+  // learning 0.15 s, then the hold and the cycle in which the release would come (0.55 s)
+  EXPECT_NEAR(j["robots"]["ur10e"]["startup_hold_s"].get<double>(), 0.15 + 0.55, 1e-9);
+  EXPECT_NEAR(j["robots"]["ur10e"]["halted_s"].get<double>(), 0.45, 1e-9);
+  EXPECT_EQ(j["robots"]["ur10e"]["halts"], 1);
+  EXPECT_NEAR(j["ground_truth"]["halted_without_true_violation_s"].get<double>(), 0.45, 1e-9);
+}
