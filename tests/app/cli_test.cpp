@@ -107,3 +107,17 @@ TEST(Cli, BenchCyclePrintsEveryStage) {
     EXPECT_NE(out.find(key), std::string::npos) << key << " in " << out;
   EXPECT_EQ(run({"bench", "cycle", "--cycles", "0"}), 2);  // out of range
 }
+
+// The embedded scenarios by name ("default", "testbed"), --no-people, and a scenario file that
+// is not there (bad input, not a crash).
+TEST(Cli, RunTakesTheEmbeddedScenariosByName) {
+  const auto out = std::filesystem::temp_directory_path() / ("cg_cli_run_" + std::to_string(::getpid()));
+  EXPECT_EQ(run({"run", "testbed", "--no-people", "--duration", "0.1", "--quiet", "--no-pictures", "--out",
+                 out.string()}),
+            0);
+  std::ifstream summary(out / "summary.json");
+  std::string text((std::istreambuf_iterator<char>(summary)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("\"scenario\": \"testbed\""), std::string::npos) << text.substr(0, 200);
+  EXPECT_EQ(run({"run", "/nonexistent/scenario.yaml", "--quiet", "--out", out.string()}), 2);
+  std::filesystem::remove_all(out);
+}
