@@ -1,4 +1,4 @@
-// Background stage per cycle on the default scenario: robot removal mask + background
+// Background stage per cycle on the paper testbed scenario: robot removal mask + background
 // subtraction + accessibility (+ the shadow tracker), at 5 cm and 2 cm.
 //   ./build/bin/background_bench --benchmark_counters_tabular=true
 // Frames come from the simulator and fusion (not timed): the first learn_frames cycles
@@ -33,7 +33,7 @@ struct Scene {
   double period_s = 0.05;
 };
 
-// Simulates the default scenario without its worker (the robot working alone, the worst
+// Simulates the testbed scenario without its worker (the robot working alone, the worst
 // case for self-occlusion) at the given voxel size.
 std::unique_ptr<Scene> make_scene(double voxel_m) {
   sim::Scenario sc = sim::testbed_scenario();

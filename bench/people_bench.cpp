@@ -1,5 +1,5 @@
 // Google Benchmark of one cycle of people → safety zones → per-robot checks → decisions
-// on the default workcell grid (4 × 4 × 2 m) at 5 cm and 2 cm: two person-sized blobs
+// on the paper testbed grid (4 × 4 × 2 m) at 5 cm and 2 cm: two person-sized blobs
 // (one half hidden behind a screen, i.e. unobserved), a few noise specks below N_p, and
 // a robot-sized danger zone (ball r = 0.9 m on a pedestal) inside a warning zone
 // (r = 1.2 m). Single-threaded code. docs/people-and-safety.md records the numbers.

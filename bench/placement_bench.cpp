@@ -1,4 +1,4 @@
-// The placement tool on the default scenario (paper testbed: 4 sensors, UR10e, 8 robot pose
+// The placement tool on the paper testbed scenario (`testbed`: 4 sensors, UR10e, 8 robot pose
 // samples over its pick-and-place cycle) at 5 cm:
 //   ./build/bin/placement_bench --benchmark_counters_tabular=true
 // Setup = simulator scene + robot model + 8 posed occupancies and warning zones + static
@@ -15,7 +15,7 @@ namespace cellguard::placement {
 namespace {
 
 void BM_PlacementSetup(benchmark::State& state) {
-  const sim::Scenario sc = load_placement_input({}, 0.01 * double(state.range(0)));
+  const sim::Scenario sc = load_placement_input("testbed", 0.01 * double(state.range(0)));
   for (auto _ : state) {
     PlacementWorld world(sc);
     benchmark::DoNotOptimize(world.samples().size());
@@ -24,7 +24,7 @@ void BM_PlacementSetup(benchmark::State& state) {
 BENCHMARK(BM_PlacementSetup)->Arg(5)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_PlacementReport(benchmark::State& state) {
-  const PlacementWorld world(load_placement_input({}, 0.01 * double(state.range(0))));
+  const PlacementWorld world(load_placement_input("testbed", 0.01 * double(state.range(0))));
   for (auto _ : state) {
     const PlacementReport r = report_for(world);
     benchmark::DoNotOptimize(r.stats.share_ge[1]);
@@ -34,7 +34,7 @@ void BM_PlacementReport(benchmark::State& state) {
 BENCHMARK(BM_PlacementReport)->Arg(5)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_PlacementFull(benchmark::State& state) {
-  const sim::Scenario sc = load_placement_input({}, 0.05);
+  const sim::Scenario sc = load_placement_input("testbed", 0.05);
   const std::filesystem::path dir = std::filesystem::temp_directory_path() / "cellguard_placement_bench";
   std::filesystem::create_directories(dir);
   for (auto _ : state) {
@@ -48,7 +48,7 @@ void BM_PlacementFull(benchmark::State& state) {
 BENCHMARK(BM_PlacementFull)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 void BM_PlacementSuggest(benchmark::State& state) {
-  const PlacementWorld world(load_placement_input({}, 0.05));
+  const PlacementWorld world(load_placement_input("testbed", 0.05));
   SuggestOptions o;
   o.sensors = 4;
   for (auto _ : state) {

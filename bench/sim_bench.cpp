@@ -1,4 +1,4 @@
-// Simulator speed: one 4-sensor frame set of the default scenario (target <= 50 ms on 2 cores,
+// Simulator speed: one 4-sensor frame set of the paper testbed scenario (target <= 50 ms on 2 cores,
 // CPU column = process CPU time over all threads, so on a loaded machine CPU / 2 bounds the
 // wall time two idle cores would take),
 // faster than the sensors' real time at 20 Hz), and each modality alone.

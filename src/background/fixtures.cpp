@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/fixture_bounds.hpp"
 #include "core/geometry.hpp"
 
 namespace cellguard::background {
@@ -18,10 +19,9 @@ std::vector<Vec3i> fixture_voxels(const GridGeometry& g, const FixtureConfig& f,
       pose_from_xyz_rpy(f.at_m + Vec3d(0, 0, half.z()), Vec3d(0, 0, f.yaw_rad)).inverse();
   const Vec3d tol = Vec3d::Constant(1e-9 * g.voxel_size_m());
   const Aabb box{-half - tol, half + tol};
-  const double r = std::hypot(half.x(), half.y());
-  const Vec3i lo = g.voxel_of(Vec3d(f.at_m.x() - r, f.at_m.y() - r, f.at_m.z())).cwiseMax(Vec3i::Zero());
-  const Vec3i hi = g.voxel_of(Vec3d(f.at_m.x() + r, f.at_m.y() + r, f.at_m.z() + f.size_m.z()))
-                       .cwiseMin(Vec3i(g.nx() - 1, g.ny() - 1, g.nz() - 1));
+  const Aabb bounds = fixture_bounds_m(f);
+  const Vec3i lo = g.voxel_of(bounds.min_m).cwiseMax(Vec3i::Zero());
+  const Vec3i hi = g.voxel_of(bounds.max_m).cwiseMin(Vec3i(g.nx() - 1, g.ny() - 1, g.nz() - 1));
   const double e = g.voxel_size_m() + 2.0 * inset_m;
   std::vector<Vec3i> out;
   for (int z = lo.z(); z <= hi.z(); ++z)

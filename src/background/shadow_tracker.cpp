@@ -43,7 +43,10 @@ void ShadowTracker::update(const BackgroundModel& model, const BitGrid& occupied
     dilate_cube(scratch_a_, last_k_, scratch_b_, possible_);
     if (gate_vox_ < 0) {
       possible_ |= raw_.observed;
-    } else {
+    } else if (raw_.observed.count_and(possible_) < raw_.observed.count()) {
+      // Only observed voxels outside cube(.., k) can add anything: usually there are none
+      // (nobody seen, or everyone seen is already within reach of P), and the gate's large
+      // dilation is skipped.
       dilate_cube(scratch_a_, last_k_ + gate_vox_, scratch_b_, gate_);
       gate_ &= raw_.observed;
       possible_ |= gate_;

@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "core/embedded_files.hpp"
+#include "core/fixture_bounds.hpp"
 #include "core/yaml_reader.hpp"
 
 namespace cellguard {
@@ -290,9 +291,8 @@ FixtureConfig read_fixture(YamlValue v, const Vec3d& lo, const Vec3d& hi) {
   if (auto x = m.optional("yaw_deg")) f.yaw_rad = x->number_in(-360.0, 360.0) * std::numbers::pi / 180.0;
   m.finish();
   // A fixture wholly outside the monitored volume is a typo (it would seal nothing).
-  const double r = 0.5 * std::hypot(f.size_m.x(), f.size_m.y());
-  const Vec3d a(f.at_m.x() - r, f.at_m.y() - r, f.at_m.z()), b(f.at_m.x() + r, f.at_m.y() + r, f.at_m.z() + f.size_m.z());
-  if ((a.array() >= hi.array()).any() || (b.array() <= lo.array()).any())
+  const Aabb b = fixture_bounds_m(f);
+  if ((b.min_m.array() >= hi.array()).any() || (b.max_m.array() <= lo.array()).any())
     at.fail("expected a fixture that overlaps the monitored volume (bounds_m), got one wholly outside it");
   return f;
 }
@@ -396,18 +396,23 @@ WorkcellConfig load_workcell_file(const std::filesystem::path& file) {
   return load_workcell_text(ss.str(), file.filename().string(), std::filesystem::absolute(file).parent_path());
 }
 
-std::string_view default_workcell_yaml() { return embedded_file("default_workcell.yaml"); }
+namespace {
 
-WorkcellConfig default_workcell() {
-  return load_workcell_text(default_workcell_yaml(), "default_workcell.yaml (embedded)",
-                            std::filesystem::current_path());
+WorkcellConfig load_embedded_workcell(std::string_view file) {
+  return load_workcell_text(embedded_file(file), fmt::format("{} (embedded)", file), std::filesystem::current_path());
 }
 
-std::string_view testbed_workcell_yaml() { return embedded_file("testbed_workcell.yaml"); }
+}  // namespace
 
-WorkcellConfig testbed_workcell() {
-  return load_workcell_text(testbed_workcell_yaml(), "testbed_workcell.yaml (embedded)",
-                            std::filesystem::current_path());
+std::string_view default_workcell_yaml() { return embedded_file("default_workcell.yaml"); }
+WorkcellConfig default_workcell() { return load_embedded_workcell("default_workcell.yaml"); }
+std::string_view testbed_workcell_yaml() { return embedded_file("testbed_workcell.yaml"); }
+WorkcellConfig testbed_workcell() { return load_embedded_workcell("testbed_workcell.yaml"); }
+
+Aabb fixture_bounds_m(const FixtureConfig& f) {
+  // Any yaw: the footprint lies within the circle through the box's corners.
+  const double r = 0.5 * std::hypot(f.size_m.x(), f.size_m.y());
+  return {Vec3d(f.at_m.x() - r, f.at_m.y() - r, f.at_m.z()), Vec3d(f.at_m.x() + r, f.at_m.y() + r, f.at_m.z() + f.size_m.z())};
 }
 
 void set_voxel_size(WorkcellConfig& cfg, double voxel_size_m) {

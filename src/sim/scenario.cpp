@@ -379,17 +379,18 @@ Scenario load_scenario_file(const std::filesystem::path& file) {
   return load_scenario_text(ss.str(), file.filename().string(), std::filesystem::absolute(file).parent_path());
 }
 
+namespace {
+
+Scenario load_embedded_scenario(std::string_view file) {
+  return load_scenario_text(embedded_file(file), fmt::format("{} (embedded)", file), std::filesystem::current_path());
+}
+
+}  // namespace
+
 std::string_view default_scenario_yaml() { return embedded_file("default_scenario.yaml"); }
-
-Scenario default_scenario() {
-  return load_scenario_text(default_scenario_yaml(), "default_scenario.yaml (embedded)", std::filesystem::current_path());
-}
-
+Scenario default_scenario() { return load_embedded_scenario("default_scenario.yaml"); }
 std::string_view testbed_scenario_yaml() { return embedded_file("testbed_scenario.yaml"); }
-
-Scenario testbed_scenario() {
-  return load_scenario_text(testbed_scenario_yaml(), "testbed_scenario.yaml (embedded)", std::filesystem::current_path());
-}
+Scenario testbed_scenario() { return load_embedded_scenario("testbed_scenario.yaml"); }
 
 Scenario scenario_by_name(const std::string& name_or_file) {
   if (name_or_file.empty() || name_or_file == "default") return default_scenario();

@@ -13,7 +13,7 @@
 namespace cellguard::background {
 namespace {
 
-// The default workcell's grid: origin (-2, -2, 0), 5 cm voxels.
+// The testbed workcell's grid: origin (-2, -2, 0), 5 cm voxels.
 FixtureConfig box(Vec3d size, Vec3d at, double yaw_rad = 0.0) { return {"box", size, at, yaw_rad}; }
 
 TEST(FixtureVoxels, OnlyCubesWhollyInsideTheBoxAndOneVoxelDeeperForTheCheck) {

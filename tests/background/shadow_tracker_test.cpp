@@ -259,7 +259,7 @@ TEST(ShadowTracker, ObservedNoiseFarFromEveryPossiblePersonSeedsNothing) {
       t.tracker = ShadowTracker(t.cfg.grid(), o);
       t.step(t.cell.frame(ArmPose{0.0, true}));
       t.tracker.assume_empty_cell();
-      // Every face but the floor is an access face in the default cell; (22..28, 45..50) lies
+      // Every face but the floor is an access face in the testbed cell; (22..28, 45..50) lies
       // more than 1 m from all of them, x = 3 lies next to x_min.
       const int x0 = at_face ? 3 : 22;
       ASSERT_GT(22, t.tracker.last_dilation_vox() + t.tracker.seed_gate_vox());

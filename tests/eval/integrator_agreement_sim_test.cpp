@@ -1,5 +1,5 @@
 // The projective integrator against the ray-cast reference on the simulator's frames (the
-// fusion tests use analytic frames): the default scenario's four sensors with every artifact,
+// fusion tests use analytic frames): the testbed scenario's four sensors with every artifact,
 // the worker next to the robot. Tolerances as IntegratorAgreement on the analytic cell except
 // for the hits: measured 96.8 % of ray-cast hits are projective hits here (98 % on the analytic
 // frames; noise and the edge pixels make the two splat bands differ), and every one of the

@@ -1,5 +1,5 @@
 // The mixed-pixel filter measured on the simulator's frames (issue 4: "measure it against the
-// simulator's ground truth"): range frames of the default scenario with the worker in view,
+// simulator's ground truth"): range frames of the testbed scenario with the worker in view,
 // every valid pixel classified by the surfaces really inside its footprint.
 // The classes come from the same frame rendered without depth noise (same seed, so the same
 // phasor sums), the filter runs on the noisy frame as fusion does:

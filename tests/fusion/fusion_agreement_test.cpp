@@ -14,7 +14,7 @@ namespace {
 using fusion_test::Agreement;
 using fusion_test::compare;
 
-// The default workcell's four sensors on the synthetic scene (measured figures in
+// The testbed workcell's four sensors on the synthetic scene (measured figures in
 // docs/fusion.md). The projective integrator is the ray-cast result minus a conservative
 // margin: it finds the same occupied voxels, never frees a voxel ray casting does not
 // free, and leaves unknown the free voxels next to surfaces, to pixels without a return

@@ -65,7 +65,7 @@ inline Frames render_all(const WorkcellConfig& c, const synthetic::Scene& scene)
   return f;
 }
 
-// The default workcell's frames of synthetic::default_scene(), rendered once per test
+// The testbed workcell's frames of synthetic::default_scene(), rendered once per test
 // binary (they depend on the sensors and the scene, not on the voxel size).
 inline const Frames& default_frames() {
   static const Frames* frames = [] {

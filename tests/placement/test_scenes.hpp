@@ -25,7 +25,7 @@ inline SensorView range_camera(const Vec3d& eye_m, const Vec3d& target_m, std::s
   return v;
 }
 
-// The default cell's box: 4 m x 4 m x 2 m.
+// The testbed cell's box: 4 m x 4 m x 2 m.
 inline GridGeometry cell_grid(double voxel_m) {
   return GridGeometry(Vec3d(-2, -2, 0), Vec3d(2, 2, 2), voxel_m);
 }

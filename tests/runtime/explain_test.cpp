@@ -59,7 +59,7 @@ TEST(HidingPath, NoPathWhenTheCorridorIsSeenFreeOrTheFaceIsNotAnAccessFace) {
 }
 
 
-// cellguard run --explain end to end: the default cell (held by hidden space from the start,
+// cellguard run --explain end to end: the testbed cell (held by hidden space from the start,
 // docs/placement.md) at quarter resolution and 10 cm voxels, nobody inside. Each explain event
 // names the robot and either a path from an access face (its entry on that face's layer) or
 // none; while none is found, the explanation is retried once a second, not every cycle.

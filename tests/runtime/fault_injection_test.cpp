@@ -1,7 +1,7 @@
 // Fail-safe behaviour of the whole cycle: every kind of fault drives the affected robots to
 // HALT within one cycle, emits a fault event with its reason, and the system recovers when
-// healthy again. Runs on the simulator with the default workcell's sensors at reduced
-// resolution (fast), the default scenario's scene and robot program, and nobody in the cell, so without faults the robot runs.
+// healthy again. Runs on the simulator with the testbed workcell's sensors at reduced
+// resolution (fast), the testbed scenario's scene and robot program, and nobody in the cell, so without faults the robot runs.
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -49,7 +49,7 @@ FaultRun run_with(const std::string& name, int cycles, int from, int to, std::fu
   WorkcellConfig cfg = small_workcell();
   cfg.timing.cycle_deadline_s = deadline_s;
   if (config_hook) config_hook(cfg);
-  // The default scenario's cell (closed pedestal, bins, screen, box) and robot program,
+  // The testbed scenario's cell (closed pedestal, bins, screen, box) and robot program,
   // with nobody inside and the sensors at quarter resolution.
   sim::Scenario scenario = sim::testbed_scenario();
   scenario.workcell = cfg;
@@ -84,7 +84,7 @@ void expect_halt_then_recovery(const FaultRun& r, int from, int to, const std::s
   const auto& f = r.result.fault_caused;
   ASSERT_GT(int(c.size()), to + 12);
   // Before the fault, nothing is blamed on a fault (the robot may still be held for
-  // other reasons: the default cell's unobserved space, see docs/runtime.md).
+  // other reasons: the testbed cell's unobserved space, see docs/runtime.md).
   EXPECT_FALSE(f[size_t(from - 1)][0]) << kind;
   // HALT because of the fault within one cycle of its onset, for as long as it lasts.
   for (int k = from; k < to; ++k) {

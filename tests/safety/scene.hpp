@@ -21,7 +21,7 @@ void for_voxels_near(const GridGeometry& g, const Vec3d& lo_m, const Vec3d& hi_m
       for (int x = lo.x(); x <= hi.x(); ++x) f(Vec3i(x, y, z));
 }
 
-// The default workcell without the intrusion allowance C, so r = v·Δt + Z_d = 0.69 m: the
+// The testbed workcell without the intrusion allowance C, so r = v·Δt + Z_d = 0.69 m: the
 // geometric tests lay their distances out for that radius (the default C is checked by
 // ProtectiveSeparation.MapsConfigToIsoTerms and the zones eval).
 inline WorkcellConfig default_cell_without_allowance() {

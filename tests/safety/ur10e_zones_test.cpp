@@ -1,4 +1,4 @@
-// The checks on the real UR10e danger and warning zones of the default workcell
+// The checks on the real UR10e danger and warning zones of the testbed workcell
 // (robot/danger_zone.hpp), at rest and moving.
 #include <gtest/gtest.h>
 

@@ -9,7 +9,7 @@
 namespace cellguard {
 namespace {
 
-// The default workcell with only its first range camera, moved to look straight down.
+// The testbed workcell with only its first range camera, moved to look straight down.
 WorkcellConfig one_downward_tof(double height_m) {
   WorkcellConfig cfg = testbed_workcell();
   SensorConfig s = cfg.sensors.front();

@@ -250,7 +250,7 @@ namespace {
 // Adaptive footprint sampling: a pixel rendered from its centre alone (its 3 x 3 centres saw
 // one flat surface at every tap) must give what its whole footprint would: here the phase
 // combination of a dense 6 x 6 grid of footprint points on the static scene, noise off, in
-// the default scenario with the worker at the robot. Pixels with a discontinuity must still
+// the testbed scenario with the worker at the robot. Pixels with a discontinuity must still
 // be sub-sampled, and the flat share is large (that is where the time is saved).
 TEST(RangeCamera, PixelsRenderedFromTheirCentreMatchTheirWholeFootprint) {
   Scenario sc = testbed_scenario();

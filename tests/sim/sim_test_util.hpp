@@ -5,7 +5,7 @@
 
 namespace cellguard::sim::test {
 
-// The default workcell with only sensor `sensor_id` (moved to eye, looking at target) and no
+// The testbed workcell with only sensor `sensor_id` (moved to eye, looking at target) and no
 // robot; optionally a smaller image (same field of view) to keep tests fast.
 inline WorkcellConfig one_sensor_cell(const std::string& sensor_id, const Vec3d& eye, const Vec3d& target,
                                       double image_scale = 1.0) {

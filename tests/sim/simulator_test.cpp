@@ -1,5 +1,5 @@
 // The simulator as a FrameSource: determinism, frame timing, ground truth consistent with
-// the rendered depth, and the default scenario's hidden space.
+// the rendered depth, and the testbed scenario's hidden space.
 #include <gtest/gtest.h>
 
 #include <tbb/global_control.h>
