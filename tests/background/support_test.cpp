@@ -170,6 +170,8 @@ TEST(SupportFilter, RandomHiddenGroundedPeopleAreNeverDropped) {
   PeopleConfig people;  // defaults: foot 0.3, clearance 0.1, reach 1.2, body path 2.5, leg 0.08
   int64_t body_voxels = 0;
   for (int trial = 0; trial < 40; ++trial) {
+    // Half the trials with the default cell's clearance (config/default_workcell.yaml).
+    people.floor_clearance_m = trial % 4 < 2 ? 0.1 : 0.15;
     const double leg_r = 0.5 * (people.min_leg_diameter_m + 0.02 * u(rng));  // >= 8 cm across
     const Vec2d stand(0.4 + 2.2 * u(rng), 0.4 + 2.2 * u(rng));
     const double yaw = 2 * M_PI * u(rng), hip = 0.75 + 0.2 * u(rng), shoulder = hip + 0.5;
