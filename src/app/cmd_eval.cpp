@@ -85,6 +85,8 @@ void register_eval(CLI::App& app, CommandResult& result) {
   detection->add_option("--layouts", dop->occluder_layouts, "0: open, 1: occluded (default: both)")
       ->check(CLI::Range(0, 1))
       ->delimiter(',');
+  detection->add_option("--scenario", dop->scenario,
+                        "the cell: default, testbed or a scenario file (its first side access face is the way in)");
   detection->add_flag("--verbose", dop->verbose, "print every state change with its cause");
   detection->callback([&result, da, dop, objects] {
     result.action = [da, dop, objects] {

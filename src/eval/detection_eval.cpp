@@ -101,6 +101,7 @@ TrialResult run_trial(const runtime::Pipeline& pipeline, const background::Backg
       object.and_not(zone);
       if (object.any()) {
         ++r.uncovered_cycles;
+        r.last_uncovered_cycle = r.cycles;
         if (!truth.empty() && truth[0].inside) ++r.uncovered_inside_cycles;
       }
     }
@@ -186,19 +187,24 @@ int64_t DetectionEvalResult::collisions() const {
 
 DetectionEvalResult run_detection_eval(const DetectionEvalOptions& o) {
   DetectionEvalResult result;
-  sim::Scenario base = sim::testbed_scenario();
-  if (o.voxel_size_m > 0) set_voxel_size(base.workcell, o.voxel_size_m);
-  if (o.cycle_deadline_s > 0) base.workcell.timing.cycle_deadline_s = o.cycle_deadline_s;
-  if (o.sensor_scale != 1.0)
-    for (SensorConfig& s : base.workcell.sensors) {
-      s.width_px = int(std::lround(s.width_px * o.sensor_scale));
-      s.height_px = int(std::lround(s.height_px * o.sensor_scale));
-      Intrinsics& k = s.intrinsics;
-      k.fx *= o.sensor_scale, k.fy *= o.sensor_scale;
-      k.cx = (k.cx + 0.5) * o.sensor_scale - 0.5, k.cy = (k.cy + 0.5) * o.sensor_scale - 0.5;
-    }
-  const runtime::Pipeline pipeline(base.workcell);
-  const WorkcellConfig& cfg = pipeline.config();
+  sim::Scenario base = sim::scenario_by_name(o.scenario);
+  // Overrides apply to each layout's workcell (the occluded one is re-read with its fixture).
+  const auto adjust = [&o](WorkcellConfig& w) {
+    if (o.voxel_size_m > 0) set_voxel_size(w, o.voxel_size_m);
+    if (o.cycle_deadline_s > 0) w.timing.cycle_deadline_s = o.cycle_deadline_s;
+    if (o.sensor_scale != 1.0)
+      for (SensorConfig& s : w.sensors) {
+        s.width_px = int(std::lround(s.width_px * o.sensor_scale));
+        s.height_px = int(std::lround(s.height_px * o.sensor_scale));
+        Intrinsics& k = s.intrinsics;
+        k.fx *= o.sensor_scale, k.fy *= o.sensor_scale;
+        k.cx = (k.cx + 0.5) * o.sensor_scale - 0.5, k.cy = (k.cy + 0.5) * o.sensor_scale - 0.5;
+      }
+  };
+  adjust(base.workcell);
+  const WorkcellConfig& cfg = base.workcell;
+  result.scenario = base.name;
+  result.entry_face = std::string(to_string(entry_face(cfg)));
   result.design_speed_m_s = cfg.people.max_speed_m_s;
   result.safety_radius_m = safety::safety_radius_m(cfg.people, cfg.timing);
   result.voxel_size_m = cfg.voxel_size_m;
@@ -212,7 +218,9 @@ DetectionEvalResult run_detection_eval(const DetectionEvalOptions& o) {
   const int per_group = o.trials_per_group > 0 ? o.trials_per_group : o.quick ? 1 : 2;
   int index = 0;
   for (int layout_id : layouts) {
-    const sim::Scenario layout = layout_scenario(base, layout_id == 1);
+    sim::Scenario layout = layout_scenario(sim::scenario_by_name(o.scenario), layout_id == 1);
+    adjust(layout.workcell);
+    const runtime::Pipeline pipeline(layout.workcell);
     const background::BackgroundModel bg = learn_background(pipeline, layout);
     for (TestObject object : objects)
       for (int speed_class : speeds)

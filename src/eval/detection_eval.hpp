@@ -1,8 +1,8 @@
 #pragma once
 // `cellguard eval detection` (beyond the paper, in the spirit of IEC 61496 test pieces):
-// seeded randomized trials in which a test object approaches the working robot of the
-// default scenario from a random direction at a random speed, with and without extra
-// occluders, through the whole safety cycle (runtime::SafetyCycle) with ground truth
+// seeded randomized trials in which a test object comes in through the cell's access face
+// and approaches the working robot of the default scenario (or another, `scenario`) at a
+// random speed, to a random stop point around the robot, with and without an extra occluder, through the whole safety cycle (runtime::SafetyCycle) with ground truth
 // (runtime::TruthMonitor, the summary.json definitions):
 //   body  a 200 mm vertical cylinder, 1.4 m tall, standing on the floor
 //   arm   a 70 mm horizontal cylinder, 0.7 m long, reaching in along its axis at 0.9-1.4 m
@@ -28,6 +28,7 @@ std::string_view to_string(TestObject o);
 
 struct DetectionEvalOptions {
   bool quick = false;
+  std::string scenario = "default";  // sim::scenario_by_name: "default", "testbed" or a file
   uint64_t seed = 1;
   int trials_per_group = 0;          // 0: 1 quick, 6 full
   double voxel_size_m = 0;           // 0: the workcell's
@@ -60,6 +61,7 @@ struct TrialSpec {
   double height_m = 0;            // arm: height of its axis; human: stature
   std::string detail;             // human: clothing and final action; cylinders: material
   double robot_phase_s = 0;       // how far the robot program has run at t = 0
+  double move_start_s = 0;        // when the object sets off (the robot runs by then)
   double duration_s = 0;
 };
 
@@ -81,12 +83,15 @@ struct TrialResult {
   int first_present_cycle = -1;
   int uncovered_cycles = 0;          // some true voxel outside every safety zone (blob < N_p too)
   int uncovered_inside_cycles = 0;   // ... while the object is inside the true danger zone
+  int last_uncovered_cycle = -1;     // the last such cycle
   bool halted_before_violation = false;  // already HALTed when the first true violation began
   std::filesystem::path recording;  // set when the trial missed and was recorded
 };
 
 struct DetectionEvalResult {
   std::vector<TrialResult> trials;
+  std::string scenario;    // its name
+  std::string entry_face;  // the access face the objects come in through
   double design_speed_m_s = 0;
   double safety_radius_m = 0;
   double voxel_size_m = 0;

@@ -21,6 +21,7 @@ struct Group {
   int max_delay = -1, never_run = 0, halted_before = 0;
   int64_t present = 0, uncovered = 0, uncovered_inside = 0;
   int uncovered_inside_trials = 0;
+  int max_uncovered_after_entry = -1;  // cycles from entering the volume to the last uncovered cycle
   RunningStats seen_delay;
   double false_halt_s = 0, duration_s = 0;
   RunningStats delay, separation;
@@ -46,6 +47,8 @@ void add(Group& g, const TrialResult& t) {
   g.uncovered_inside += t.uncovered_inside_cycles;
   g.uncovered_inside_trials += t.uncovered_inside_cycles > 0;
   if (t.first_seen_cycle >= 0 && t.first_present_cycle >= 0) g.seen_delay.add(t.first_seen_cycle - t.first_present_cycle);
+  if (t.last_uncovered_cycle >= 0 && t.first_present_cycle >= 0)
+    g.max_uncovered_after_entry = std::max(g.max_uncovered_after_entry, t.last_uncovered_cycle - t.first_present_cycle);
   g.missed += x.missed_violations;
   g.missed_trials += x.missed_violations > 0;
   g.late += x.late_halts;
@@ -62,8 +65,10 @@ void add(Group& g, const TrialResult& t) {
 }
 
 std::string perception_row(const Group& g) {
-  return fmt::format("| {} | {} | {} | {} % | {} ({} trials) | {} |\n", g.name, g.trials, g.present,
-                     percent(g.present ? double(g.uncovered) / double(g.present) : 0.0), g.uncovered_inside,
+  return fmt::format("| {} | {} | {} | {} % | {} | {} ({} trials) | {} |\n", g.name, g.trials, g.present,
+                     percent(g.present ? double(g.uncovered) / double(g.present) : 0.0),
+                     g.max_uncovered_after_entry < 0 ? "—" : fmt::format("{}", g.max_uncovered_after_entry),
+                     g.uncovered_inside,
                      g.uncovered_inside_trials,
                      g.seen_delay.count() ? fmt::format("{:.1f} (max {:.0f})", g.seen_delay.mean(), g.seen_delay.max())
                                           : "—");
@@ -91,7 +96,7 @@ std::string write_detection_eval(const DetectionEvalResult& r, const DetectionEv
                 "max_halt_delay_cycles,collisions,halts,halted_without_true_violation_s,first_violation_cycle,"
                 "first_halt_cycle,detection_delay_cycles,true_separation_at_halt_m,measured_separation_at_halt_m,"
                 "run_s,halted_before_violation,present_cycles,first_present_cycle,first_seen_cycle,uncovered_cycles,"
-                "uncovered_inside_cycles,recording");
+                "uncovered_inside_cycles,last_uncovered_cycle,recording");
     for (const auto& t : r.trials) {
       const auto& s = t.spec;
       const auto& x = t.totals;
@@ -104,7 +109,7 @@ std::string write_detection_eval(const DetectionEvalResult& r, const DetectionEv
                           x.halted_without_true_violation_s, t.first_violation_cycle, t.first_halt_cycle,
                           t.detection_delay_cycles, t.true_separation_at_halt_m, t.measured_separation_at_halt_m, t.run_s,
                           int(t.halted_before_violation), t.present_cycles, t.first_present_cycle, t.first_seen_cycle,
-                          t.uncovered_cycles, t.uncovered_inside_cycles, t.recording.string()));
+                          t.uncovered_cycles, t.uncovered_inside_cycles, t.last_uncovered_cycle, t.recording.string()));
     }
   }
   std::map<std::string, Group> groups;
@@ -173,9 +178,11 @@ std::string write_detection_eval(const DetectionEvalResult& r, const DetectionEv
 
   std::string md = "# eval detection — randomized approach trials against the working robot\n\n";
   md += fmt::format(
+      "Scenario '{}': test objects come in through its {} face; layouts: open (the scene as it is) and occluded (plus "
+      "a declared 0.4 x 0.8 x 1.8 m cabinet inside that face, at one end). "
       "{} trials; voxel {:.0f} cm, cycle {:.0f} ms, design speed people.max_speed_m_s = {:.1f} m/s, safety radius "
       "{:.3f} m; seed {}{}. Robot loop: {}.\n\n",
-      r.trials.size(), 100 * r.voxel_size_m, 1000 * r.cycle_s, r.design_speed_m_s, r.safety_radius_m, o.seed,
+      r.scenario, r.entry_face, r.trials.size(), 100 * r.voxel_size_m, 1000 * r.cycle_s, r.design_speed_m_s, r.safety_radius_m, o.seed,
       o.quick ? ", quick mode" : "",
       r.closed_loop ? "closed (the simulated robot obeys SLOW/HALT, stopping over robot_stop_time_s)"
                     : "open (the simulator had no command input: the robot keeps its program whatever the "
@@ -193,9 +200,12 @@ std::string write_detection_eval(const DetectionEvalResult& r, const DetectionEv
   md += "Whether every true voxel of the object lay inside some safety zone (potential-person blob of at least N_p "
         "voxels grown by the safety radius): a cycle where it did not, while the object was inside the robot's true "
         "danger zone, is a miss waiting to happen had the robot been running (latent miss). Seen delay: cycles from "
-        "the object's first voxel inside the monitored volume to the first cycle observed foreground meets it.\n\n";
-  md += "| group | trials | cycles present | cycles with uncovered object voxels | latent misses (cycles) | seen delay "
-        "(cycles) |\n|---|---|---|---|---|---|\n";
+        "the object's first voxel inside the monitored volume to the first cycle observed foreground meets it. An object "
+        "just entering shows fewer than N_p voxels, which is not yet a person (paper §III-E), so uncovered cycles "
+        "right after entering, far from the robot, are the N_p rule's price; the column after them says how long "
+        "after entering the last one came.\n\n";
+  md += "| group | trials | cycles present | cycles with uncovered object voxels | last uncovered cycle after entering "
+        "(max) | latent misses (cycles) | seen delay (cycles) |\n|---|---|---|---|---|---|---|\n";
   for (const auto& [k, g] : groups) md += perception_row(g);
   md += perception_row(design);
   md += perception_row(above);

@@ -6,6 +6,9 @@
 #include <array>
 #include <cmath>
 #include <random>
+#include <stdexcept>
+
+#include <yaml-cpp/yaml.h>
 
 namespace cellguard::eval {
 
@@ -15,8 +18,12 @@ constexpr double kBodyRadius_m = 0.10, kBodyHeight_m = 1.4;
 constexpr double kArmRadius_m = 0.035, kArmLength_m = 0.7;
 constexpr double kHumanHalfWidth_m = 0.3;
 constexpr double kStartOutside_m = 0.25;  // start this far outside the cell's side face
-constexpr double kMoveStart_s = 0.1;
+constexpr double kLeadIn_s = 0.5;        // after the start-up hold, before the object sets off
 constexpr double kHold_s = 0.7;          // after reaching the stop point: the halt and the robot at rest
+constexpr double kStopSpread_rad = 80.0 * M_PI / 180.0;  // stop points around the base, towards the entry
+constexpr double kStartSpread_m = 0.6;   // start, along the entry face, from the stop point's line
+constexpr double kFaceMargin_m = 0.3;    // starts keep this far from the entry face's ends
+constexpr double kCabinetDepth_m = 0.4, kCabinetWidth_m = 0.8, kCabinetHeight_m = 1.8, kCabinetInset_m = 0.0;
 constexpr double kMinSpeed_m_s = 0.8;
 constexpr double kAboveDesignMax_m_s = 2.0;
 
@@ -25,10 +32,10 @@ const std::array<const char*, 3> kClothing = {"camouflage", "navy_uniform", "all
 const std::array<sim::Action, 5> kFinalActions = {sim::Action::stand, sim::Action::reach, sim::Action::bend,
                                                   sim::Action::crouch, sim::Action::jumping_jacks};
 
-// Footprint of a (non-rotated) scene object and its top height.
+// Footprint of a (non-rotated) scene object and its bottom and top heights.
 struct Footprint {
   Vec2d lo, hi;
-  double top_m = 0;
+  double bottom_m = 0, top_m = 0;
 };
 
 Footprint footprint(const sim::SceneObject& o) {
@@ -36,15 +43,17 @@ Footprint footprint(const sim::SceneObject& o) {
   Vec2d half = o.shape == sim::ObjectShape::cylinder ? Vec2d(o.radius_m, o.radius_m)
                                                      : Vec2d(0.5 * o.size_m.x(), 0.5 * o.size_m.y());
   const double h = o.shape == sim::ObjectShape::cylinder ? o.height_m : o.size_m.z();
-  return {t.head<2>() - half, t.head<2>() + half, t.z() + h};
+  return {t.head<2>() - half, t.head<2>() + half, t.z(), t.z() + h};
 }
 
-// Does the segment a-b, swept by a disc of radius r, meet a footprint taller than min_top?
-bool blocked(const std::vector<Footprint>& obstacles, const Vec2d& a, const Vec2d& b, double r, double min_top) {
+// Does the segment a-b, swept by a disc of radius r, meet an obstacle that reaches into the
+// object's heights [min_z, max_z] (a roof above, a low stand below an arm do not)?
+bool blocked(const std::vector<Footprint>& obstacles, const Vec2d& a, const Vec2d& b, double r, double min_z,
+             double max_z) {
   const double len = (b - a).norm();
   const int steps = std::max(1, int(std::ceil(len / 0.02)));
   for (const Footprint& f : obstacles) {
-    if (f.top_m <= min_top) continue;
+    if (f.top_m <= min_z || f.bottom_m >= max_z) continue;
     for (int i = 0; i <= steps; ++i) {
       const Vec2d p = a + (b - a) * (double(i) / steps);
       const Vec2d q = p.cwiseMax(f.lo).cwiseMin(f.hi);  // nearest footprint point
@@ -64,17 +73,58 @@ sim::SceneObject box(const std::string& id, const Vec3d& size, const Vec3d& at, 
   return o;
 }
 
+struct EntryFace {
+  int axis = 0;     // 0: x, 1: y
+  double sign = 1;  // +1: a max face
+};
+
+EntryFace entry_axis(const WorkcellConfig& cfg) {
+  const AccessFace f = entry_face(cfg);
+  return {f == AccessFace::x_min || f == AccessFace::x_max ? 0 : 1,
+          f == AccessFace::x_max || f == AccessFace::y_max ? 1.0 : -1.0};
+}
+
+// The workcell with one more declared fixture, re-read from its own YAML text, so that the
+// config and the text a recording stores say the same thing.
+WorkcellConfig with_fixture(const WorkcellConfig& cfg, const FixtureConfig& f) {
+  YAML::Node root = YAML::Load(cfg.source_text);
+  YAML::Node node;
+  node["id"] = f.id;
+  for (int i = 0; i < 3; ++i) node["size_m"].push_back(f.size_m[i]);
+  for (int i = 0; i < 3; ++i) node["at_m"].push_back(f.at_m[i]);
+  root["fixtures"].push_back(node);
+  YAML::Emitter out;
+  out << root;
+  return load_workcell_text(out.c_str(), cfg.source_name + " (+ " + f.id + ")", cfg.base_dir);
+}
+
 }  // namespace
+
+AccessFace entry_face(const WorkcellConfig& cfg) {
+  for (AccessFace f : cfg.access_faces)
+    if (f != AccessFace::z_max) return f;
+  return AccessFace::x_max;
+}
 
 sim::Scenario layout_scenario(const sim::Scenario& def, bool occluded) {
   sim::Scenario s = def;
   s.people.clear();
   s.name = occluded ? "detection-occluded" : "detection-open";
-  if (!occluded) {
-    std::erase_if(s.objects, [](const sim::SceneObject& o) { return o.id == "crate" || o.id == "screen"; });
-  } else {
-    s.objects.push_back(box("shelf", Vec3d(0.35, 0.9, 1.8), Vec3d(1.55, 0.0, 0.0), "wood"));
-  }
+  if (!occluded) return s;
+  // A tall cabinet just inside the entry face, against one end of it: people who come in
+  // beside it are hidden from the sensors behind it, and the sensors that see past it see
+  // them late. Declared as a fixture, as a deployment would declare it (docs/background.md).
+  const EntryFace e = entry_axis(s.workcell);
+  const int a = e.axis, b = 1 - a;
+  const Vec3d lo = s.workcell.bounds_min_m, hi = s.workcell.bounds_max_m;
+  const double face = e.sign > 0 ? hi[a] : lo[a];
+  FixtureConfig f;
+  f.id = "cabinet";
+  f.size_m[a] = kCabinetDepth_m, f.size_m[b] = kCabinetWidth_m, f.size_m.z() = kCabinetHeight_m;
+  f.at_m[a] = face - e.sign * (kCabinetInset_m + 0.5 * kCabinetDepth_m);
+  f.at_m[b] = lo[b] + 0.5 * kCabinetWidth_m;
+  s.workcell = with_fixture(s.workcell, f);
+  s.objects.push_back(box(f.id, f.size_m, f.at_m, "wood"));
   return s;
 }
 
@@ -93,35 +143,50 @@ TrialSpec sample_trial(const sim::Scenario& layout, TestObject object, int speed
                                  : uniform(design_speed_m_s, std::max(design_speed_m_s, kAboveDesignMax_m_s));
   std::vector<Footprint> obstacles;
   for (const auto& o : layout.objects) obstacles.push_back(footprint(o));
-  const Vec3d cell_lo = layout.workcell.bounds_min_m, cell_hi = layout.workcell.bounds_max_m;
+  const WorkcellConfig& cfg = layout.workcell;
+  const Vec2d lo = cfg.bounds_min_m.head<2>(), hi = cfg.bounds_max_m.head<2>();
+  const Vec2d base = cfg.robots.empty() ? Vec2d(0.5 * (lo + hi)) : Vec2d(cfg.robots[0].T_world_base.translation().head<2>());
+  const EntryFace e = entry_axis(cfg);
+  const int a = e.axis, b = 1 - a;
+  Vec2d inward = Vec2d::Zero();
+  inward[a] = -e.sign;
+  const double face = e.sign > 0 ? hi[a] : lo[a];
+  bool found = false;
   for (int attempt = 0; attempt < 500; ++attempt) {
-    const double theta = uniform(0, 2 * M_PI);
-    const Vec2d dir(std::cos(theta), std::sin(theta)), perp(-dir.y(), dir.x());
-    // Distance from the centre to the cell's side along dir, then a bit beyond.
-    const double edge = std::min(std::abs(dir.x()) > 1e-9 ? (dir.x() > 0 ? cell_hi.x() : -cell_lo.x()) / std::abs(dir.x()) : 1e9,
-                                 std::abs(dir.y()) > 1e-9 ? (dir.y() > 0 ? cell_hi.y() : -cell_lo.y()) / std::abs(dir.y()) : 1e9);
-    const double lateral = uniform(-0.35, 0.35);
-    double stop_d = 0, radius = 0, min_top = 0;
+    // The stop point lies around the robot base on the entry face's side; the start lies
+    // beyond the entry face, at a random place along it.
+    const double phi = std::atan2(-inward.y(), -inward.x()) + uniform(-kStopSpread_rad, kStopSpread_rad);
+    const Vec2d around(std::cos(phi), std::sin(phi));
+    double stop_d = 0, radius = 0, min_z = 0, max_z = 0;
     switch (object) {
-      case TestObject::body: stop_d = uniform(0.45, 0.95), radius = kBodyRadius_m; break;
+      case TestObject::body: stop_d = uniform(0.45, 0.95), radius = kBodyRadius_m, max_z = kBodyHeight_m; break;
       case TestObject::arm:
         stop_d = uniform(0.15, 0.6), radius = kArmRadius_m;
         t.height_m = uniform(0.9, 1.4);
-        min_top = t.height_m - kArmRadius_m - 0.05;
+        min_z = t.height_m - kArmRadius_m - 0.05, max_z = t.height_m + kArmRadius_m + 0.05;
         break;
       case TestObject::human:
         stop_d = uniform(0.55, 1.0), radius = kHumanHalfWidth_m;
         t.height_m = uniform(1.55, 1.95);
+        max_z = t.height_m + 0.3;  // raised arms
         break;
     }
-    t.start_m = dir * (edge + kStartOutside_m) + perp * lateral;
-    t.stop_m = dir * stop_d + perp * lateral;
+    t.stop_m = base + around * stop_d;
+    t.start_m[a] = face - inward[a] * kStartOutside_m;
+    t.start_m[b] = std::clamp(t.stop_m[b] + uniform(-kStartSpread_m, kStartSpread_m), lo[b] + kFaceMargin_m,
+                              hi[b] - kFaceMargin_m);
+    const Vec2d dir = (t.start_m - t.stop_m).normalized();  // outward, towards where it comes from
     // The arm's back end trails kArmLength_m behind its tip.
     const Vec2d back_offset = object == TestObject::arm ? Vec2d(dir * kArmLength_m) : Vec2d::Zero();
-    if (blocked(obstacles, t.start_m + back_offset, t.stop_m, radius + 0.05, min_top)) continue;
-    t.approach_deg = theta * 180.0 / M_PI;
+    if (blocked(obstacles, t.start_m + back_offset, t.stop_m, radius + 0.05, min_z, max_z)) continue;
+    t.approach_deg = std::atan2(dir.y(), dir.x()) * 180.0 / M_PI;
+    found = true;
     break;
   }
+  if (!found)
+    throw std::runtime_error(fmt::format("eval detection: scenario '{}': no clear path from the entry face to the "
+                                         "robot for a {} in 500 draws (trial {}, seed {})",
+                                         layout.name, to_string(object), index, seed));
   switch (object) {
     case TestObject::body:
     case TestObject::arm: t.detail = kMaterials[size_t(rng() % kMaterials.size())]; break;
@@ -131,7 +196,10 @@ TrialSpec sample_trial(const sim::Scenario& layout, TestObject object, int speed
       break;
   }
   t.robot_phase_s = uniform(0, 10);
-  t.duration_s = kMoveStart_s + (t.stop_m - t.start_m).norm() / t.speed_m_s + kHold_s;
+  // The object sets off once the robot runs: after the start-up hold (learning is done
+  // before the trial) and a margin, so that every trial tests a robot in motion.
+  t.move_start_s = cfg.safety.resume_hold_s + kLeadIn_s;
+  t.duration_s = t.move_start_s + (t.stop_m - t.start_m).norm() / t.speed_m_s + kHold_s;
   return t;
 }
 
@@ -150,7 +218,7 @@ sim::Scenario trial_scenario(const sim::Scenario& layout, const TrialSpec& spec)
     sim::Action final_action = sim::Action::stand;
     sim::parse_action(spec.detail.substr(space + 1), final_action);
     p.height_m = spec.height_m;
-    p.start_s = kMoveStart_s;
+    p.start_s = spec.move_start_s;
     p.start_m = spec.start_m;
     p.start_yaw_rad = std::atan2(dir.y(), dir.x());
     sim::ScriptSegment go;
@@ -161,7 +229,8 @@ sim::Scenario trial_scenario(const sim::Scenario& layout, const TrialSpec& spec)
     stay.action = final_action;
     stay.duration_s = 60.0;
     stay.facing = sim::FacingMode::toward;
-    stay.toward_m = Vec2d::Zero();
+    stay.toward_m = layout.workcell.robots.empty() ? Vec2d::Zero()
+                                                   : Vec2d(layout.workcell.robots[0].T_world_base.translation().head<2>());
     p.segments = {go, stay};
     s.people = {p};
     return s;
@@ -172,7 +241,7 @@ sim::Scenario trial_scenario(const sim::Scenario& layout, const TrialSpec& spec)
   o.material = spec.detail;
   sim::Track track;
   track.speed_m_s = spec.speed_m_s;
-  track.start_s = kMoveStart_s;
+  track.start_s = spec.move_start_s;
   if (spec.object == TestObject::body) {
     o.radius_m = kBodyRadius_m;
     o.height_m = kBodyHeight_m;

@@ -1,7 +1,9 @@
 #pragma once
-// The scenes of `cellguard eval detection`: the default scenario's cell in two layouts and
-// the random trial drawn for a seed (approach direction, lateral offset, stop point, speed,
-// material / clothing / action, robot phase), with paths kept clear of the static objects.
+// The scenes of `cellguard eval detection`: a scenario's cell in two layouts and the random
+// trial drawn for a seed (stop point around the robot base, start beyond the entry face,
+// speed, material / clothing / action, robot phase), with paths kept clear of the static
+// objects. People come in only through the workcell's first side access face, as the
+// fences of a real cell would have them.
 #include <string>
 
 #include "eval/detection_eval.hpp"
@@ -9,10 +11,14 @@
 
 namespace cellguard::eval {
 
-// The default scenario without its worker. open: pedestal, stands and bins only (the
-// default crate and screen removed); occluded: the default crate and screen plus a tall
-// shelf beside the cell's +x side.
-sim::Scenario layout_scenario(const sim::Scenario& default_scenario, bool occluded);
+// The side face people come in through: the first declared side access face (x_max when
+// only the roof is open).
+AccessFace entry_face(const WorkcellConfig& cfg);
+
+// The scenario without its people. open: its scene as it is; occluded: plus a tall cabinet
+// (0.4 x 0.8 x 1.8 m) just inside the entry face, against one end of it, added to the
+// workcell's declared fixtures (the workcell is re-read from its YAML with the fixture added).
+sim::Scenario layout_scenario(const sim::Scenario& scenario, bool occluded);
 
 TrialSpec sample_trial(const sim::Scenario& layout, TestObject object, int speed_class, bool occluded,
                        double design_speed_m_s, int index, uint64_t seed);

@@ -13,6 +13,9 @@
 namespace cellguard::eval {
 namespace {
 
+// The detection campaign's test speed knobs: a quarter of the rays, an eighth of the voxels.
+constexpr double kSensorScale = 1.0, kVoxel_m = 0.05;
+
 std::filesystem::path out_dir(const std::string& name) {
   const auto dir = std::filesystem::path(CELLGUARD_BINARY_DIR) / "test-out" / "eval" / name;
   std::filesystem::remove_all(dir);
@@ -84,28 +87,35 @@ TEST(EvalFusion, FullyVisibleStaticBoxHasLowFalsePositivesAndNegatives) {
     EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
 }
 
-// A small campaign within the design speed: no missed violation.
-TEST(EvalDetection, SmallCampaignWithinDesignSpeedHasNoMisses) {
+// A small campaign on the default cell, within the design speed: the robot is running when
+// the test object comes in through the open face, the system halts it in time (no missed
+// violation, no collision), and it does so because the object came close (a true violation
+// after the robot ran), not because it never let the robot move.
+TEST(EvalDetection, SmallCampaignWithinDesignSpeedHaltsTheRunningRobotInTime) {
   DetectionEvalOptions o;
   o.quick = true;
   o.seed = 3;
   o.trials_per_group = 1;
   o.objects = {TestObject::body};
-  o.sensor_scale = 0.5;  // a quarter of the rays: the test stays fast under sanitizers
-  o.voxel_size_m = 0.1;  // and an eighth of the voxels (the logic is the same)
+  o.sensor_scale = kSensorScale;
+  o.voxel_size_m = kVoxel_m;
   o.speed_classes = {0};
   o.occluder_layouts = {0};
   const auto dir = out_dir("detection");
   o.out_dir = dir;
   const DetectionEvalResult r = run_detection_eval(o);
   ASSERT_EQ(r.trials.size(), 1u);
-  int violating = 0;
+  EXPECT_EQ(r.entry_face, "x_max");
   for (const auto& t : r.trials) {
-    EXPECT_EQ(t.totals.missed_violations, 0) << describe(t.spec);
-    EXPECT_GT(t.cycles, 20);
-    violating += t.totals.true_violations > 0;
+    SCOPED_TRACE(describe(t.spec));
+    EXPECT_EQ(t.totals.missed_violations, 0);
+    EXPECT_EQ(t.totals.collisions, 0);
+    EXPECT_GT(t.run_s, 0.2) << "the robot must be running before the object comes in";
+    EXPECT_GT(t.totals.true_violations, 0) << "the trial must actually come close enough to matter";
+    EXPECT_GE(t.first_halt_cycle, 0);
+    EXPECT_LE(t.detection_delay_cycles, 1);
+    EXPECT_EQ(t.uncovered_inside_cycles, 0);
   }
-  EXPECT_GE(violating, 1) << "the trials must actually come close enough to matter";
   write_detection_eval(r, o, dir);
   for (const char* f : {"summary.md", "trials.csv", "groups.csv", "detection_delay.png"})
     EXPECT_TRUE(std::filesystem::exists(dir / f)) << f;
