@@ -29,8 +29,10 @@ constexpr double kAboveDesignMax_m_s = 2.0;
 
 const std::array<const char*, 5> kMaterials = {"black_fabric", "khaki", "camouflage", "matte_grey", "white_paint"};
 const std::array<const char*, 3> kClothing = {"camouflage", "navy_uniform", "all_black"};
-const std::array<sim::Action, 5> kFinalActions = {sim::Action::stand, sim::Action::reach, sim::Action::bend,
-                                                  sim::Action::crouch, sim::Action::jumping_jacks};
+// Lying down tests the floor clearance (people.floor_clearance_m): a body flat on the floor.
+const std::array<sim::Action, 6> kFinalActions = {sim::Action::stand,  sim::Action::reach,
+                                                  sim::Action::bend,   sim::Action::crouch,
+                                                  sim::Action::jumping_jacks, sim::Action::lie_down};
 
 // Footprint of a (non-rotated) scene object and its bottom and top heights.
 struct Footprint {
