@@ -34,36 +34,19 @@ double speed_factor(runtime::Command c, const SafetyConfig& s) {
   return c == runtime::Command::run ? 1.0 : c == runtime::Command::slow ? s.slow_speed_factor : 0.0;
 }
 
-// Learns the background of a layout: nobody present, the robot at rest at its first waypoint.
-background::BackgroundModel learn_background(const runtime::Pipeline& pipeline, const sim::Scenario& layout) {
-  sim::Scenario sc = layout;
-  sc.name = "detection-learning";
-  for (auto& p : sc.programs) p.start_s = 1e6;
-  const int frames = pipeline.config().background.learn_frames;
-  sc.duration_s = (frames + 3) * pipeline.config().timing.sensor_period_s;
-  sim::SimulatorOptions so;
-  so.ground_truth = false;
-  so.truth_images = false;
-  sim::Simulator simulator(std::move(sc), so);
-  runtime::SafetyCycle cycle(pipeline, std::nullopt);
-  CycleInput in;
-  runtime::CycleReport report;
-  while (simulator.next(in) && cycle.learning()) {
-    for (auto& s : in.sensors)
-      if (s.present) io::quantize_depth_mm(s.frame.depth_m, s.frame.depth_m);
-    cycle.step(in, report);
-  }
-  if (cycle.learning() || !cycle.background())
-    throw std::runtime_error("detection eval: the background did not finish learning");
-  return *cycle.background();
-}
-
-TrialResult run_trial(const runtime::Pipeline& pipeline, const background::BackgroundModel& bg,
-                      const sim::Scenario& layout, const TrialSpec& spec, io::RecordingWriter* recorder,
-                      bool verbose) {
+// One trial, started as `cellguard run` starts: the background is learned from the first
+// frames (nobody inside yet, the robot held), so the trial begins from the state the
+// product is in when someone first walks in. (Starting from a stored background instead
+// trusts nothing at first: P_0 = every accessible unknown voxel, ShadowTracker. That is right
+// for a restart, and made the robot slow or wait for unobserved space that the start-up's
+// partial frames had left behind, before the object even set off.)
+TrialResult run_trial(const runtime::Pipeline& pipeline, const sim::Scenario& layout, const TrialSpec& spec,
+                      io::RecordingWriter* recorder, bool verbose) {
   const WorkcellConfig& cfg = pipeline.config();
-  sim::Simulator simulator(trial_scenario(layout, spec));
-  runtime::SafetyCycle cycle(pipeline, bg);
+  sim::SimulatorOptions so;
+  so.truth_images = recorder != nullptr;  // the per-pixel labels go into recordings only
+  sim::Simulator simulator(trial_scenario(layout, spec), so);
+  runtime::SafetyCycle cycle(pipeline, std::nullopt);
   runtime::TruthMonitor monitor(pipeline);
   runtime::SummaryBuilder summary(cfg, simulator.scenario().name);
   CycleInput in;
@@ -72,7 +55,7 @@ TrialResult run_trial(const runtime::Pipeline& pipeline, const background::Backg
   TrialResult r;
   r.spec = spec;
   r.closed_loop = has_closed_loop<sim::Simulator>;
-  bool seen_run = false;
+  bool seen_moving = false;
   runtime::Command last_command = runtime::Command::halt;
   const safety::ZoneStencil stencil(safety::ZoneRadius(cycle.safety_radius_m(), cfg.voxel_size_m));
   BitGrid object(pipeline.grid()), zone(pipeline.grid());
@@ -115,13 +98,13 @@ TrialResult run_trial(const runtime::Pipeline& pipeline, const background::Backg
                      int(truth[0].inside));
       last_command = rr.command;
       last_cause = rr.cause;
-      seen_run |= rr.command == runtime::Command::run;
-      if (rr.command == runtime::Command::run) r.run_s += cfg.timing.sensor_period_s;
+      seen_moving |= !halted;
+      if (!halted) r.moving_s += cfg.timing.sensor_period_s;
       if (truth[0].violation && r.first_violation_cycle < 0) {
         r.first_violation_cycle = r.cycles;
         r.halted_before_violation = halted;
       }
-      if (halted && seen_run && r.first_halt_cycle < 0) {
+      if (halted && seen_moving && r.first_halt_cycle < 0) {
         r.first_halt_cycle = r.cycles;
         r.true_separation_at_halt_m = truth[0].true_separation_m;
         r.measured_separation_at_halt_m = rr.min_separation_m;
@@ -142,8 +125,8 @@ uint64_t mix(uint64_t a, uint64_t b) {
   return z ^ (z >> 31);
 }
 
-void record_trial(const runtime::Pipeline& pipeline, const background::BackgroundModel& bg,
-                  const sim::Scenario& layout, TrialResult& r, const std::filesystem::path& root, double voxel_override) {
+void record_trial(const runtime::Pipeline& pipeline, const sim::Scenario& layout, TrialResult& r,
+                  const std::filesystem::path& root, double voxel_override) {
   const WorkcellConfig& cfg = pipeline.config();
   const auto dir = root / fmt::format("trial_{:03d}_seed_{}", r.spec.index, r.spec.seed);
   std::error_code ec;
@@ -155,10 +138,9 @@ void record_trial(const runtime::Pipeline& pipeline, const background::Backgroun
   wo.workcell_base_dir = cfg.base_dir;
   if (voxel_override > 0) wo.voxel_size_m = voxel_override;
   io::RecordingWriter writer(dir, cfg.source_text, wo);
-  run_trial(pipeline, bg, layout, r.spec, &writer, false);
+  run_trial(pipeline, layout, r.spec, &writer, false);
   writer.write_ground_truth_file("trial.txt", describe(r.spec) + "\n");
   writer.close();
-  bg.save(dir / "ground_truth" / "background.bin");
   r.recording = dir;
 }
 
@@ -221,7 +203,6 @@ DetectionEvalResult run_detection_eval(const DetectionEvalOptions& o) {
     sim::Scenario layout = layout_scenario(sim::scenario_by_name(o.scenario), layout_id == 1);
     adjust(layout.workcell);
     const runtime::Pipeline pipeline(layout.workcell);
-    const background::BackgroundModel bg = learn_background(pipeline, layout);
     for (TestObject object : objects)
       for (int speed_class : speeds)
         for (int i = 0; i < per_group; ++i) {
@@ -229,9 +210,9 @@ DetectionEvalResult run_detection_eval(const DetectionEvalOptions& o) {
           const TrialSpec spec = sample_trial(layout, object, speed_class, layout_id == 1, cfg.people.max_speed_m_s,
                                               index, seed);
           if (o.verbose) std::fprintf(stderr, "%s\n", describe(spec).c_str());
-          TrialResult r = run_trial(pipeline, bg, layout, spec, nullptr, o.verbose);
+          TrialResult r = run_trial(pipeline, layout, spec, nullptr, o.verbose);
           if (r.totals.missed_violations > 0 && o.record_misses && !o.out_dir.empty() && o.sensor_scale == 1.0)
-            record_trial(pipeline, bg, layout, r, o.out_dir / "recordings", o.voxel_size_m);
+            record_trial(pipeline, layout, r, o.out_dir / "recordings", o.voxel_size_m);
           result.trials.push_back(std::move(r));
           ++index;
         }

@@ -12,7 +12,9 @@
 // 13855) and above it (1.6-2.0 m/s). Misses above the design speed are expected (the safety
 // radius only covers v·Δt at 1.6 m/s) and are reported, not hidden. Any trial with a missed
 // violation is run again with io::RecordingWriter and saved as a replayable recording named
-// by its trial seed. The background is learned once per occluder layout and reused.
+// by its trial seed. Each trial starts as `cellguard run` does: it learns the background from
+// its first frames (the object is still outside, the robot held), then the robot is released
+// and only then does the object set off.
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -70,12 +72,12 @@ struct TrialResult {
   int cycles = 0;
   runtime::SummaryBuilder::RobotTotals totals;
   int first_violation_cycle = -1;  // first cycle of a true violation (dilated person meets danger zone)
-  int first_halt_cycle = -1;       // first HALT after the robot was first RUN
+  int first_halt_cycle = -1;       // first HALT after the robot first moved (RUN or SLOW)
   int detection_delay_cycles = -1; // HALT cycle - first violation cycle (0: same cycle or earlier); -1 never
   double true_separation_at_halt_m = -1;      // true person to true danger zone at the first HALT
   double measured_separation_at_halt_m = -1;  // what the system measured then
   bool closed_loop = false;
-  double run_s = 0;                  // time the robot spent in RUN (never RUN: always held)
+  double moving_s = 0;               // time the robot spent in RUN or SLOW (0: held throughout)
   // Perception, independent of the robot's state (a robot held in HALT cannot miss, so
   // these say whether it would have been protected had it been running):
   int present_cycles = 0;            // cycles with some true object voxel inside the grid

@@ -18,7 +18,7 @@ struct Group {
   std::string name;
   int trials = 0, violating = 0, missed_trials = 0, late_trials = 0, false_halt_trials = 0, collision_trials = 0;
   int64_t missed = 0, late = 0, collisions = 0, true_violations = 0;
-  int max_delay = -1, never_run = 0, halted_before = 0;
+  int max_delay = -1, never_moved = 0, halted_before = 0;
   int64_t present = 0, uncovered = 0, uncovered_inside = 0;
   int uncovered_inside_trials = 0;
   int max_uncovered_after_entry = -1;  // cycles from entering the volume to the last uncovered cycle
@@ -40,7 +40,7 @@ void add(Group& g, const TrialResult& t) {
   const auto& x = t.totals;
   ++g.trials;
   g.violating += x.true_violations > 0;
-  g.never_run += t.run_s <= 0;
+  g.never_moved += t.moving_s <= 0;
   g.halted_before += t.halted_before_violation;
   g.present += t.present_cycles;
   g.uncovered += t.uncovered_cycles;
@@ -76,7 +76,7 @@ std::string perception_row(const Group& g) {
 
 std::string group_row(const Group& g) {
   return fmt::format("| {} | {} | {} | {} | {} | {} ({} trials) | {} | {} | {} | {:.2f} s ({} trials) | {} | {} |\n",
-                     g.name, g.trials, g.never_run, g.violating, g.halted_before, g.missed, g.missed_trials, g.late,
+                     g.name, g.trials, g.never_moved, g.violating, g.halted_before, g.missed, g.missed_trials, g.late,
                      g.max_delay < 0 ? 0 : g.max_delay,
                      g.collisions, g.false_halt_s, g.false_halt_trials,
                      g.delay.count() ? fmt::format("{:.2f} (max {:.0f})", g.delay.mean(), g.delay.max()) : "—",
@@ -95,7 +95,7 @@ std::string write_detection_eval(const DetectionEvalResult& r, const DetectionEv
                 "height_m,robot_phase_s,duration_s,cycles,true_violations,missed_violations,late_halts,"
                 "max_halt_delay_cycles,collisions,halts,halted_without_true_violation_s,first_violation_cycle,"
                 "first_halt_cycle,detection_delay_cycles,true_separation_at_halt_m,measured_separation_at_halt_m,"
-                "run_s,halted_before_violation,present_cycles,first_present_cycle,first_seen_cycle,uncovered_cycles,"
+                "moving_s,halted_before_violation,present_cycles,first_present_cycle,first_seen_cycle,uncovered_cycles,"
                 "uncovered_inside_cycles,last_uncovered_cycle,recording");
     for (const auto& t : r.trials) {
       const auto& s = t.spec;
@@ -107,7 +107,7 @@ std::string write_detection_eval(const DetectionEvalResult& r, const DetectionEv
                           s.stop_m.y(), s.height_m, s.robot_phase_s, s.duration_s, t.cycles, x.true_violations,
                           x.missed_violations, x.late_halts, x.max_halt_delay_cycles, x.collisions, x.halts,
                           x.halted_without_true_violation_s, t.first_violation_cycle, t.first_halt_cycle,
-                          t.detection_delay_cycles, t.true_separation_at_halt_m, t.measured_separation_at_halt_m, t.run_s,
+                          t.detection_delay_cycles, t.true_separation_at_halt_m, t.measured_separation_at_halt_m, t.moving_s,
                           int(t.halted_before_violation), t.present_cycles, t.first_present_cycle, t.first_seen_cycle,
                           t.uncovered_cycles, t.uncovered_inside_cycles, t.last_uncovered_cycle, t.recording.string()));
     }
@@ -188,7 +188,7 @@ std::string write_detection_eval(const DetectionEvalResult& r, const DetectionEv
                     : "open (the simulator had no command input: the robot keeps its program whatever the "
                       "commands; missed violations and delays are judged against the commands, collisions are "
                       "not meaningful)");
-  md += "| group | trials | robot never RUN | with true violation | already halted at violation | missed violations "
+  md += "| group | trials | robot never moved | with true violation | already halted at violation | missed violations "
         "(cycles) | late halts | max halt delay (cycles) | collisions | halted without true violation | detection delay "
         "(cycles) | true separation at halt |\n";
   md += "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
@@ -212,11 +212,11 @@ std::string write_detection_eval(const DetectionEvalResult& r, const DetectionEv
   md += perception_row(all);
   md += fmt::format(
       "\nMissed violations within the design speed: {}; above it: {}. ", design.missed, above.missed);
-  if (all.never_run > 0)
+  if (all.never_moved > 0)
     md += fmt::format(
         "In {} of {} trials the robot never ran (held in HALT throughout, typically by unobserved accessible space "
         "next to it or a fault): those trials cannot miss, and say nothing about detection. ",
-        all.never_run, all.trials);
+        all.never_moved, all.trials);
   md += "A missed violation is a cycle in which the true object volume lies inside the robot's true danger zone while "
         "the robot is not halted; a late halt is a violation episode whose HALT came more than one cycle after it "
         "began (runtime summary.json definitions).\n";

@@ -198,9 +198,9 @@ TrialSpec sample_trial(const sim::Scenario& layout, TestObject object, int speed
       break;
   }
   t.robot_phase_s = uniform(0, 10);
-  // The object sets off once the robot runs: after the start-up hold (learning is done
-  // before the trial) and a margin, so that every trial tests a robot in motion.
-  t.move_start_s = cfg.safety.resume_hold_s + kLeadIn_s;
+  // The object sets off once the robot runs: after background learning, the start-up hold
+  // and a margin, so that every trial tests a robot in motion.
+  t.move_start_s = cfg.background.learn_frames * cfg.timing.sensor_period_s + cfg.safety.resume_hold_s + kLeadIn_s;
   t.duration_s = t.move_start_s + (t.stop_m - t.start_m).norm() / t.speed_m_s + kHold_s;
   return t;
 }

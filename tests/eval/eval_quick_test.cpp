@@ -110,7 +110,7 @@ TEST(EvalDetection, SmallCampaignWithinDesignSpeedHaltsTheRunningRobotInTime) {
     SCOPED_TRACE(describe(t.spec));
     EXPECT_EQ(t.totals.missed_violations, 0);
     EXPECT_EQ(t.totals.collisions, 0);
-    EXPECT_GT(t.run_s, 0.2) << "the robot must be running before the object comes in";
+    EXPECT_GT(t.moving_s, 0.2) << "the robot must be moving before the object comes in";
     EXPECT_GT(t.totals.true_violations, 0) << "the trial must actually come close enough to matter";
     EXPECT_GE(t.first_halt_cycle, 0);
     EXPECT_LE(t.detection_delay_cycles, 1);
