@@ -17,7 +17,9 @@ AccessFace entry_face(const WorkcellConfig& cfg);
 
 // The scenario without its people. open: its scene as it is; occluded: plus a tall cabinet
 // (0.4 x 0.8 x 1.8 m) just inside the entry face, against one end of it, added to the
-// workcell's declared fixtures (the workcell is re-read from its YAML with the fixture added).
+// workcell's declared fixtures. The workcell is re-read from its YAML text with the fixture
+// added, so changes made to the config in memory only (set_voxel_size, ...) are lost: apply
+// them to the layout's workcell afterwards.
 sim::Scenario layout_scenario(const sim::Scenario& scenario, bool occluded);
 
 TrialSpec sample_trial(const sim::Scenario& layout, TestObject object, int speed_class, bool occluded,

@@ -94,6 +94,32 @@ TEST(TrialScene, TrialsComeInThroughTheEntryFaceAndStopAroundTheRobot) {
       }
 }
 
+// Another entry face: the same rules turned to it (the workcell re-read with y_min open
+// instead of x_max, its fence taken away).
+TEST(TrialScene, AnotherEntryFaceTurnsTheTrialsAndTheCabinet) {
+  sim::Scenario s = sim::default_scenario();
+  std::string text = s.workcell.source_text;
+  const std::string from = "access_faces: [x_max]";
+  ASSERT_NE(text.find(from), std::string::npos);
+  text.replace(text.find(from), from.size(), "access_faces: [y_min]");
+  s.workcell = load_workcell_text(text, "y_min variant", s.workcell.base_dir);
+  // The default cell's south fence stands along y_min (the draw would rightly find no path).
+  std::erase_if(s.objects, [](const sim::SceneObject& o) { return o.id == "fence_s"; });
+  const sim::Scenario occ = layout_scenario(s, true);
+  EXPECT_EQ(entry_face(occ.workcell), AccessFace::y_min);
+  const FixtureConfig* cab = find_fixture(occ.workcell, "cabinet");
+  ASSERT_NE(cab, nullptr);
+  EXPECT_NEAR(cab->at_m.y() - 0.5 * cab->size_m.y(), s.workcell.bounds_min_m.y(), 1e-9) << "flush with y_min";
+  EXPECT_NEAR(cab->at_m.x() - 0.5 * cab->size_m.x(), s.workcell.bounds_min_m.x(), 1e-9) << "at one end of it";
+  const Vec2d base = occ.workcell.robots.at(0).T_world_base.translation().head<2>();
+  for (int i = 0; i < 40; ++i) {
+    const TrialSpec t = sample_trial(occ, TestObject::human, 0, true, 1.6, i, 50 + uint64_t(i));
+    SCOPED_TRACE(describe(t));
+    EXPECT_LT(t.start_m.y(), s.workcell.bounds_min_m.y());
+    EXPECT_LE(t.stop_m.y() - base.y(), -std::cos(80.0 * M_PI / 180.0) * (t.stop_m - base).norm() + 1e-9);
+  }
+}
+
 // A cell whose only way in is blocked wall to wall gives a clear error, not a trial that
 // walks through the wall.
 TEST(TrialScene, NoClearPathIsAnError) {
