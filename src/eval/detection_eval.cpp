@@ -197,7 +197,7 @@ DetectionEvalResult run_detection_eval(const DetectionEvalOptions& o) {
       o.objects.empty() ? std::vector<TestObject>{TestObject::body, TestObject::arm, TestObject::human} : o.objects;
   const std::vector<int> speeds = o.speed_classes.empty() ? std::vector<int>{0, 1} : o.speed_classes;
   const std::vector<int> layouts = o.occluder_layouts.empty() ? std::vector<int>{0, 1} : o.occluder_layouts;
-  const int per_group = o.trials_per_group > 0 ? o.trials_per_group : o.quick ? 1 : 2;
+  const int per_group = o.trials_per_group > 0 ? o.trials_per_group : o.quick ? 1 : 8;
   int index = 0;
   for (int layout_id : layouts) {
     sim::Scenario layout = layout_scenario(sim::scenario_by_name(o.scenario), layout_id == 1);

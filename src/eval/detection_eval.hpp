@@ -32,7 +32,7 @@ struct DetectionEvalOptions {
   bool quick = false;
   std::string scenario = "default";  // sim::scenario_by_name: "default", "testbed" or a file
   uint64_t seed = 1;
-  int trials_per_group = 0;          // 0: 1 quick, 6 full
+  int trials_per_group = 0;          // 0: 1 quick, 8 full (96 trials)
   double voxel_size_m = 0;           // 0: the workcell's
   std::vector<TestObject> objects;   // empty: all three
   std::vector<int> speed_classes;    // 0: up to the design speed, 1: design speed to 2.0 m/s; empty: both
