@@ -121,3 +121,13 @@ TEST(Cli, RunTakesTheEmbeddedScenariosByName) {
   EXPECT_EQ(run({"run", "/nonexistent/scenario.yaml", "--quiet", "--out", out.string()}), 2);
   std::filesystem::remove_all(out);
 }
+
+// The detection campaign's --scenario is bad input when it names no readable scenario, and
+// the error comes before any trial runs.
+TEST(Cli, EvalDetectionRejectsAScenarioItCannotRead) {
+  const auto out = std::filesystem::temp_directory_path() / ("cg_cli_eval_" + std::to_string(::getpid()));
+  EXPECT_EQ(run({"eval", "detection", "--quick", "--scenario", "/nonexistent/scenario.yaml", "--out", out.string()}),
+            2);
+  EXPECT_FALSE(std::filesystem::exists(out / "summary.md"));
+  std::filesystem::remove_all(out);
+}
