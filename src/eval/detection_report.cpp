@@ -32,7 +32,7 @@ std::string speed_name(int c, double design) {
 }
 
 std::string group_key(const TrialSpec& s, double design) {
-  return fmt::format("{} | {} | {}", to_string(s.object), speed_name(s.speed_class, design),
+  return fmt::format("{}, {}, {}", to_string(s.object), speed_name(s.speed_class, design),
                      s.occluded ? "occluded" : "open");
 }
 
