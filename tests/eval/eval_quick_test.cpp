@@ -13,8 +13,9 @@
 namespace cellguard::eval {
 namespace {
 
-// The detection campaign's test speed knobs: a quarter of the rays, an eighth of the voxels.
-constexpr double kSensorScale = 1.0, kVoxel_m = 0.05;
+// The detection campaign's test speed knob: a quarter of the rays (the stereo sigma doubles;
+// the trial still learns and releases the robot), at the default cell's own 5 cm voxels.
+constexpr double kSensorScale = 0.5, kVoxel_m = 0.05;
 
 std::filesystem::path out_dir(const std::string& name) {
   const auto dir = std::filesystem::path(CELLGUARD_BINARY_DIR) / "test-out" / "eval" / name;
