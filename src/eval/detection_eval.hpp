@@ -2,7 +2,8 @@
 // `cellguard eval detection` (beyond the paper, in the spirit of IEC 61496 test pieces):
 // seeded randomized trials in which a test object comes in through the cell's access face
 // and approaches the working robot of the default scenario (or another, `scenario`) at a
-// random speed, to a random stop point around the robot, with and without an extra occluder, through the whole safety cycle (runtime::SafetyCycle) with ground truth
+// random speed, to a random stop point around the robot, with and without an extra occluder,
+// through the whole safety cycle (runtime::SafetyCycle) with ground truth
 // (runtime::TruthMonitor, the summary.json definitions):
 //   body  a 200 mm vertical cylinder, 1.4 m tall, standing on the floor
 //   arm   a 70 mm horizontal cylinder, 0.7 m long, reaching in along its axis at 0.9-1.4 m
