@@ -113,9 +113,11 @@ sim::Scenario layout_scenario(const sim::Scenario& def, bool occluded) {
   s.people.clear();
   s.name = occluded ? "detection-occluded" : "detection-open";
   if (!occluded) return s;
-  // A tall cabinet just inside the entry face, against one end of it: people who come in
-  // beside it are hidden from the sensors behind it, and the sensors that see past it see
-  // them late. Declared as a fixture, as a deployment would declare it (docs/background.md).
+  // A tall cabinet flush with the entry face, at one end of it: people who come in beside it
+  // are hidden from the sensors behind it. Declared as a fixture, as a deployment would
+  // declare it (docs/background.md). (Set 0.35 m in from the face, it left a pocket between
+  // itself and the face that no sensor saw, 0.8 m from the danger zone: that held the robot
+  // in every trial, rightly, and tested nothing.)
   const EntryFace e = entry_axis(s.workcell);
   const int a = e.axis, b = 1 - a;
   const Vec3d lo = s.workcell.bounds_min_m, hi = s.workcell.bounds_max_m;
