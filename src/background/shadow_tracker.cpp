@@ -1,10 +1,22 @@
 #include "background/shadow_tracker.hpp"
 
-
 #include <cassert>
 #include <cmath>
 
 namespace cellguard::background {
+
+namespace {
+
+// a ⊆ b, in one pass that stops at the first word of a outside b (same geometry).
+bool within(const BitGrid& a, const BitGrid& b) {
+  assert(a.geometry() == b.geometry());
+  const uint64_t *wa = a.words(), *wb = b.words();
+  for (int64_t i = 0; i < a.word_count(); ++i)
+    if (wa[i] & ~wb[i]) return false;
+  return true;
+}
+
+}  // namespace
 
 ShadowTracker::ShadowTracker(const WorkcellConfig& cfg)
     : ShadowTracker(cfg.grid(), ShadowTrackerOptions{cfg.people.max_speed_m_s, cfg.people.min_blob_voxels, true,
@@ -43,7 +55,7 @@ void ShadowTracker::update(const BackgroundModel& model, const BitGrid& occupied
     dilate_cube(scratch_a_, last_k_, scratch_b_, possible_);
     if (gate_vox_ < 0) {
       possible_ |= raw_.observed;
-    } else if (raw_.observed.count_and(possible_) < raw_.observed.count()) {
+    } else if (!within(raw_.observed, possible_)) {
       // Only observed voxels outside cube(.., k) can add anything: usually there are none
       // (nobody seen, or everyone seen is already within reach of P), and the gate's large
       // dilation is skipped.

@@ -4,11 +4,9 @@
 
 #include <cmath>
 #include <cstdlib>
-#include <fstream>
 #include <numbers>
 #include <optional>
 #include <set>
-#include <sstream>
 
 #include "core/embedded_files.hpp"
 #include "core/fixture_bounds.hpp"
@@ -389,11 +387,7 @@ WorkcellConfig load_workcell_text(std::string_view yaml_text, std::string_view s
 }
 
 WorkcellConfig load_workcell_file(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw ConfigError(fmt::format("{}: cannot open file", file.string()));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return load_workcell_text(ss.str(), file.filename().string(), std::filesystem::absolute(file).parent_path());
+  return load_workcell_text(read_config_file(file), file.filename().string(), std::filesystem::absolute(file).parent_path());
 }
 
 namespace {

@@ -272,12 +272,14 @@ YamlValue parse_yaml(std::string_view text, std::string_view source_name) {
   }
 }
 
-YamlValue parse_yaml_file(const std::filesystem::path& file) {
+std::string read_config_file(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw ConfigError(fmt::format("{}: cannot open file", file.string()));
   std::stringstream ss;
   ss << in.rdbuf();
-  return parse_yaml(ss.str(), file.string());
+  return ss.str();
 }
+
+YamlValue parse_yaml_file(const std::filesystem::path& file) { return parse_yaml(read_config_file(file), file.string()); }
 
 }  // namespace cellguard

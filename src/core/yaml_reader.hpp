@@ -84,6 +84,8 @@ class MapReader {
 
 // Parses text (syntax errors become ConfigError "file:line:col: ...").
 YamlValue parse_yaml(std::string_view text, std::string_view source_name);
+// The whole file as text; a file that cannot be opened is a ConfigError naming it.
+std::string read_config_file(const std::filesystem::path& file);
 // Reads and parses a file; a missing file is a ConfigError naming it.
 YamlValue parse_yaml_file(const std::filesystem::path& file);
 

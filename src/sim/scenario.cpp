@@ -3,9 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <fstream>
 #include <set>
-#include <sstream>
 
 #include "core/embedded_files.hpp"
 #include "core/yaml_reader.hpp"
@@ -372,11 +370,7 @@ Scenario load_scenario_text(std::string_view text, std::string_view source_name,
 }
 
 Scenario load_scenario_file(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw ConfigError(fmt::format("{}: cannot open file", file.string()));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return load_scenario_text(ss.str(), file.filename().string(), std::filesystem::absolute(file).parent_path());
+  return load_scenario_text(read_config_file(file), file.filename().string(), std::filesystem::absolute(file).parent_path());
 }
 
 namespace {

@@ -1,7 +1,9 @@
 // Fail-safe behaviour of the whole cycle: every kind of fault drives the affected robots to
 // HALT within one cycle, emits a fault event with its reason, and the system recovers when
 // healthy again. Runs on the simulator with the testbed workcell's sensors at reduced
-// resolution (fast), the testbed scenario's scene and robot program, and nobody in the cell, so without faults the robot runs.
+// resolution (fast), the testbed scenario's scene and robot program, and nobody in the cell.
+// (The testbed may hold the robot for its unobserved space as well; each test checks what
+// the fault itself causes.)
 #include <gtest/gtest.h>
 #include <unistd.h>
 
