@@ -17,15 +17,17 @@ using fusion::internal::ProjectiveOptions;
 
 // Preprocesses `frames` into both buffers and integrates with the fast kernels into one and
 // the reference twins into the other; the evidence grids and block states must be equal.
+// avx2: the AVX2 per-voxel pass and splat where the CPU has AVX2, else the SSE ones.
 void integrate_both(const fusion::FusionModel& model, const std::vector<DepthFrame>& frames,
-                    fusion::FusionBuffers& fast, fusion::FusionBuffers& slow, bool shortcuts) {
+                    fusion::FusionBuffers& fast, fusion::FusionBuffers& slow, bool shortcuts, bool avx2) {
   std::vector<int> active;
   for (int i = 0; i < model.sensor_count(); ++i) {
     fusion::internal::preprocess(model.sensor(i), frames[size_t(i)], fast.sensors[size_t(i)]);
     fusion::internal::preprocess(model.sensor(i), frames[size_t(i)], slow.sensors[size_t(i)]);
     active.push_back(i);
   }
-  fusion::internal::integrate_projective(model, active, fast, {.block_shortcuts = shortcuts, .fast_kernels = true});
+  fusion::internal::integrate_projective(model, active, fast,
+                                         {.block_shortcuts = shortcuts, .fast_kernels = true, .avx2 = avx2});
   fusion::internal::integrate_projective(model, active, slow, {.block_shortcuts = shortcuts, .fast_kernels = false});
 }
 
@@ -81,12 +83,13 @@ TEST(FastKernels, SameBitsAsTheReferenceOnTheDefaultCell) {
       c.fusion.free_min_return_share = share;
       const fusion::FusionModel model(c);
       fusion::FusionBuffers fast(model), slow(model);
-      for (bool shortcuts : {true, false}) {
-        integrate_both(model, frames.frames, fast, slow, shortcuts);
-        expect_same(model, fast, slow,
-                    "voxel " + std::to_string(voxel) + " share " + std::to_string(share) + " shortcuts " +
-                        std::to_string(shortcuts));
-      }
+      for (bool shortcuts : {true, false})
+        for (bool avx2 : {true, false}) {
+          integrate_both(model, frames.frames, fast, slow, shortcuts, avx2);
+          expect_same(model, fast, slow,
+                      "voxel " + std::to_string(voxel) + " share " + std::to_string(share) + " shortcuts " +
+                          std::to_string(shortcuts) + " avx2 " + std::to_string(avx2));
+        }
     }
 }
 
@@ -108,8 +111,11 @@ TEST(FastKernels, SameBitsAsTheReferenceOverRandomCycles) {
     fusion::FusionBuffers fast(model), slow(model);
     for (int cycle = 0; cycle < 3; ++cycle) {
       const auto frames = render_with_holes(c, random_scene(rng), cycle == 1 ? 0.0 : 0.3, rng);
-      integrate_both(model, frames, fast, slow, true);
-      expect_same(model, fast, slow, "trial " + std::to_string(trial) + " cycle " + std::to_string(cycle));
+      // Alternate the AVX2 and SSE passes over the cycles of one pair of buffers.
+      const bool avx2 = (trial + cycle) % 2 == 0;
+      integrate_both(model, frames, fast, slow, true, avx2);
+      expect_same(model, fast, slow,
+                  "trial " + std::to_string(trial) + " cycle " + std::to_string(cycle) + " avx2 " + std::to_string(avx2));
     }
   }
 }

@@ -22,6 +22,9 @@ struct ProjectiveOptions {
   // The fast kernels (static per-sensor view, rows of voxels, branch-free footprint rule);
   // false runs their simple twins, which give the same bits (tests compare them).
   bool fast_kernels = true;
+  // With the fast kernels, the AVX2 per-voxel pass where the CPU has AVX2 (same bits; false
+  // runs the SSE pass, which every x86-64-v2 CPU has).
+  bool avx2 = true;
 };
 void integrate_projective(const FusionModel& model, std::span<const int> active, FusionBuffers& buffers,
                           const ProjectiveOptions& options = {});

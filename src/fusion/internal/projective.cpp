@@ -30,29 +30,13 @@
 
 #include "fusion/internal/depth_pyramid.hpp"
 #include "fusion/internal/integrators.hpp"
+#include "fusion/internal/projective_kernel.hpp"
 
 namespace cellguard::fusion::internal {
 namespace {
 
-constexpr float kMinDepth = 1e-3f;  // boxes reaching closer to the image plane are undecidable
+using namespace projective;  // Kernel, Window, BlockSpan and the per-voxel rule's pieces
 
-struct Kernel {
-  Eigen::Matrix3f R;  // sensor <- world
-  Vec3f t;
-  float fx, fy, cx, cy;
-  int W, H;
-  Vec3f voxel_half;
-  PyramidView free_pyr, occ_pyr;
-  // The share rule (free_min_return_share < 1): no-return pixels do not veto freeing.
-  bool share_rule = false;
-  float min_share = 1.0f;
-  PyramidView free_returns_pyr;
-  const int32_t* returns_sat = nullptr;
-  int levels = 0;     // pyramid levels, their widths and offsets (PyramidLayout)
-  std::array<int64_t, 32> level_width{}, level_offset{};
-  Vec3f c000;         // camera-frame centre of voxel (0,0,0)
-  Vec3f ex, ey, ez;   // camera-frame step per voxel along world x, y, z
-};
 
 // The geometry of sensor `sensor`; with buffers, also this cycle's pyramids.
 Kernel make_kernel(const FusionModel& m, int sensor, const SensorBuffers* buffers) {
@@ -67,6 +51,8 @@ Kernel make_kernel(const FusionModel& m, int sensor, const SensorBuffers* buffer
   for (int l = 0; l < k.levels; ++l) {
     k.level_width[size_t(l)] = s.pyramid.width[size_t(l)];
     k.level_offset[size_t(l)] = s.pyramid.offset[size_t(l)];
+    k.level_width32[size_t(l)] = int32_t(s.pyramid.width[size_t(l)]);
+    k.level_offset32[size_t(l)] = int32_t(s.pyramid.offset[size_t(l)]);
   }
   if (buffers) {
     const SensorBuffers& buf = *buffers;
@@ -88,37 +74,6 @@ Kernel make_kernel(const FusionModel& m, int sensor, const SensorBuffers* buffer
   return k;
 }
 
-// Pixel bounds (before floor) of a box with camera-frame centre c and half extents h:
-// pixels floor(i0) .. floor(i1) x floor(j0) .. floor(j1) may see part of it.
-struct Window {
-  float i0, i1, j0, j1;
-};
-
-// |x'/z' - x/z| <= (h.x + |x/z| h.z) / (z - h.z) for every point of the box; false when
-// the box reaches the image plane.
-inline bool window_of(const Kernel& k, const Vec3f& c, const Vec3f& h, Window& w) {
-  const float zn = c.z() - h.z();
-  if (!(zn > kMinDepth)) return false;
-  const float inv_z = 1.0f / c.z(), inv_n = 1.0f / zn;
-  const float xz = c.x() * inv_z, yz = c.y() * inv_z;
-  const float u = k.fx * xz + k.cx, v = k.fy * yz + k.cy;
-  const float du = k.fx * (h.x() + std::abs(xz) * h.z()) * inv_n;
-  const float dv = k.fy * (h.y() + std::abs(yz) * h.z()) * inv_n;
-  // Pixel i covers [i - 0.5, i + 0.5): the touched pixels are floor(u -+ du + 0.5).
-  w = {u - du + 0.5f, u + du + 0.5f, v - dv + 0.5f, v + dv + 0.5f};
-  return true;
-}
-
-inline bool inside_image(const Kernel& k, const Window& w) {
-  return w.i0 >= 0.0f && w.i1 < float(k.W) && w.j0 >= 0.0f && w.j1 < float(k.H);
-}
-
-// Pixels with a return in [i0, i1] x [j0, j1] (inclusive, inside the image), exactly.
-inline int returns_in(const Kernel& k, int i0, int i1, int j0, int j1) {
-  const int64_t W1 = k.W + 1;
-  const int32_t* s = k.returns_sat;
-  return s[(j1 + 1) * W1 + i1 + 1] - s[int64_t(j0) * W1 + i1 + 1] - s[(j1 + 1) * W1 + i0] + s[int64_t(j0) * W1 + i0];
-}
 
 // The per-voxel rule (the simple twin of the block shortcuts).
 inline bool voxel_free(const Kernel& k, const Vec3f& c) {
@@ -170,9 +125,6 @@ inline BlockClass classify_block_fast(const ProjectiveView::Block& v, const floa
   return BlockClass::mixed;
 }
 
-struct BlockSpan {
-  Vec3i lo, hi;
-};
 
 BlockSpan block_span(const FusionModel& m, int64_t b) {
   const int B = m.block_voxels();
@@ -180,11 +132,6 @@ BlockSpan block_span(const FusionModel& m, int64_t b) {
   return {lo, (lo.array() + B).min(m.grid().dims().array())};
 }
 
-// Camera-frame centre of the first voxel of row (y, z) from x = x0; the row's next voxels
-// follow by c += ex (both the reference and the fast rows step exactly so).
-inline Vec3f row_start(const Kernel& k, int x0, int y, int z) {
-  return k.c000 + k.ex * float(x0) + k.ey * float(y) + k.ez * float(z);
-}
 
 void fill_block(const GridGeometry& g, const BlockSpan& s, int8_t value, int8_t* ev) {
   for (int z = s.lo.z(); z < s.hi.z(); ++z)
@@ -204,33 +151,6 @@ void per_voxel_block(const GridGeometry& g, const Kernel& k, const BlockSpan& s,
     }
 }
 
-// The per-voxel rule for a voxel whose footprint [i0, i1] x [j0, j1] lies in the image and
-// whose far side is at depth z_far (voxel_free after its inside-the-image test), without
-// branches: near surfaces and view edges make the outcome unpredictable. The pyramid
-// cells are those of PyramidView::footprint_cells (test FootprintCellsAreTheCellsReduceReads):
-// the level search needs at most one step past s0 (the footprint spans < 2 cells there),
-// and a one-pixel footprint reads level 0 (stride 1), which the same formulas give.
-template <bool kShareRule>
-inline bool footprint_free(const Kernel& k, float z_far, int i0, int i1, int j0, int j1) {
-  const float* cells = kShareRule ? k.free_returns_pyr.cells : k.free_pyr.cells;
-  const int s0 = std::max(0, int(std::bit_width(unsigned(std::max(i1 - i0, j1 - j0)))) - 2);
-  const int s1 = s0 + int((i1 >> s0) - (i0 >> s0) > 3 || (j1 >> s0) - (j0 >> s0) > 3);
-  const bool one_pixel = i0 == i1 && j0 == j1;
-  const int level = one_pixel ? 0 : std::min(s1 + 1, k.levels - 1);
-  const int s = std::max(level - 1, 0);
-  const int64_t w = k.level_width[size_t(level)];
-  const float* base = cells + k.level_offset[size_t(level)];
-  const int ia = i0 >> s, ib = std::max(ia, (i1 >> s) - 1);
-  const int ja = j0 >> s, jb = std::max(ja, (j1 >> s) - 1);
-  const float lim = std::min(std::min(base[ja * w + ia], base[ja * w + ib]), std::min(base[jb * w + ia], base[jb * w + ib]));
-  if constexpr (!kShareRule) {
-    return z_far < lim;
-  } else {
-    const int pixels = (i1 - i0 + 1) * (j1 - j0 + 1);
-    const int returns = returns_in(k, i0, i1, j0, j1);
-    return bool(int(z_far < lim) & int(returns >= 1) & int(float(returns) >= k.min_share * float(pixels)));
-  }
-}
 
 // The fast per-voxel pass: rows of voxels, the voxels outside the image (static) skipped,
 // the projection of the others written over arrays so that it vectorises. Per voxel the
@@ -239,10 +159,9 @@ template <bool kShareRule>
 void per_voxel_block_fast(const GridGeometry& g, const Kernel& k, const BitGrid& inside, const BlockSpan& s,
                           int8_t free_units, int8_t* ev) {
   constexpr int kMax = 64;  // block_voxels <= 64 (FusionModel)
-  alignas(32) float cx[kMax], cy[kMax], cz[kMax], wi0[kMax], wi1[kMax], wj0[kMax], wj1[kMax], zfar[kMax];
+  alignas(32) float wi0[kMax], wi1[kMax], wj0[kMax], wj1[kMax], zfar[kMax];
   const int n = s.hi.x() - s.lo.x();
   const uint64_t row_mask = n >= 64 ? ~0ull : (1ull << n) - 1;
-  const float hx = k.voxel_half.x(), hy = k.voxel_half.y(), hz = k.voxel_half.z();
   for (int z = s.lo.z(); z < s.hi.z(); ++z)
     for (int y = s.lo.y(); y < s.hi.y(); ++y) {
       int8_t* row = ev + g.index(s.lo.x(), y, z);
@@ -253,21 +172,7 @@ void per_voxel_block_fast(const GridGeometry& g, const Kernel& k, const BitGrid&
         continue;
       }
       const int len = 64 - std::countl_zero(bits);  // voxels [0, len) need their centre
-      Vec3f c = row_start(k, s.lo.x(), y, z);
-      for (int i = 0; i < len; ++i, c += k.ex) cx[i] = c.x(), cy[i] = c.y(), cz[i] = c.z();
-      for (int i = 0; i < len; ++i) {  // window_of
-        const float zn = cz[i] - hz;
-        const float inv_z = 1.0f / cz[i], inv_n = 1.0f / zn;
-        const float xz = cx[i] * inv_z, yz = cy[i] * inv_z;
-        const float u = k.fx * xz + k.cx, v = k.fy * yz + k.cy;
-        const float du = k.fx * (hx + std::abs(xz) * hz) * inv_n;
-        const float dv = k.fy * (hy + std::abs(yz) * hz) * inv_n;
-        wi0[i] = u - du + 0.5f;
-        wi1[i] = u + du + 0.5f;
-        wj0[i] = v - dv + 0.5f;
-        wj1[i] = v + dv + 0.5f;
-        zfar[i] = cz[i] + hz;
-      }
+      row_windows(k, row_start(k, s.lo.x(), y, z), len, wi0, wi1, wj0, wj1, zfar);
       for (int i = 0; i < n; ++i) {
         // Voxels outside the image read pixel 0 (converting their window could overflow).
         const bool in = (bits >> i) & 1;
@@ -303,48 +208,14 @@ void integrate_block(const FusionModel& m, const Kernel& k, int sensor, int64_t 
   }
   if (!opt.fast_kernels)
     per_voxel_block(g, k, span, free_units, ev);
-  else if (k.share_rule)
-    per_voxel_block_fast<true>(g, k, sm.projective.voxel_inside, span, free_units, ev);
+  else if (opt.avx2 && cpu_has_avx2())
+    (k.share_rule ? per_voxel_block_avx2<true> : per_voxel_block_avx2<false>)(g, k, sm.projective.voxel_inside,
+                                                                            span, free_units, ev);
   else
-    per_voxel_block_fast<false>(g, k, sm.projective.voxel_inside, span, free_units, ev);
+    (k.share_rule ? per_voxel_block_fast<true> : per_voxel_block_fast<false>)(g, k, sm.projective.voxel_inside,
+                                                                            span, free_units, ev);
   state = uint8_t(BlockState::mixed);
 }
-
-// Marks the voxels along pixel row v's hit bands occupied (the reference twin of
-// splat_row_fast). Rows of one sensor run in parallel and may store the same value into
-// one voxel: relaxed atomic stores. (Tried and dropped: samples over arrays of 8 lanes, and
-// skipping stores that repeat the previous voxel; both were slower, the second from
-// unpredictable branches.)
-struct SplatRow {
-  const SensorFusionModel& s;
-  const GridGeometry& g;
-  Vec3f eye_g, row_base, du;
-  int shift;
-  int64_t bdx, bdy;
-  const float* depth;
-  int8_t* ev;
-  uint8_t* states;
-
-  SplatRow(const FusionModel& m, int sensor, int v, SensorBuffers& buf)
-      : s(m.sensor(sensor)), g(m.grid()), shift(m.block_shift()), bdx(m.block_dims().x()), bdy(m.block_dims().y()),
-        depth(buf.depth_m.data() + int64_t(v) * m.sensor(sensor).width), ev(buf.evidence.data()),
-        states(buf.block_state.data()) {
-    const float inv_vs = float(1.0 / g.voxel_size_m());
-    eye_g = (s.eye_world_m - g.origin_m().cast<float>()) * inv_vs;
-    const Eigen::Matrix3f Rg = s.R_world_sensor * inv_vs;  // sensor ray -> grid units
-    row_base = Rg.col(1) * ((float(v) - s.cy) / s.fy) + Rg.col(2);
-    du = Rg.col(0) / s.fx;
-  }
-  // Sample i of n along the band [d - b, d + b] of ray r (grid units per metre of depth).
-  void mark_sample(const Vec3f& r, float t0, float dz, int i) const {
-    const Vec3f p = eye_g + r * (t0 + dz * float(i));
-    const int x = int(std::floor(p.x())), y = int(std::floor(p.y())), z = int(std::floor(p.z()));
-    if (unsigned(x) >= unsigned(g.nx()) || unsigned(y) >= unsigned(g.ny()) || unsigned(z) >= unsigned(g.nz())) return;
-    std::atomic_ref<int8_t>(ev[g.index(x, y, z)]).store(s.occupied_units, std::memory_order_relaxed);
-    const int64_t blk = (x >> shift) + bdx * ((y >> shift) + bdy * (z >> shift));
-    std::atomic_ref<uint8_t>(states[blk]).store(uint8_t(BlockState::mixed), std::memory_order_relaxed);
-  }
-};
 
 void splat_row(const FusionModel& m, int sensor, int v, SensorBuffers& buf) {
   const SplatRow row(m, sensor, v, buf);
@@ -362,34 +233,16 @@ void splat_row(const FusionModel& m, int sensor, int v, SensorBuffers& buf) {
   }
 }
 
-// The same samples, the per-pixel set-up (ray, band, sample count and spacing: a square
-// root and a division per pixel) written over arrays of a chunk of the row so that it
-// vectorises, then the samples. With 14 stereo cameras (2.3 M pixels a cycle) the set-up
-// dominated. Same floats as splat_row: tests/fusion/fusion_fast_kernels_test.cpp.
+// The same samples, the per-pixel set-up over arrays first (splat_setup), then the samples
+// one pixel at a time. Same floats as splat_row: tests/fusion/fusion_fast_kernels_test.cpp.
 void splat_row_fast(const FusionModel& m, int sensor, int v, SensorBuffers& buf) {
   const SplatRow row(m, sensor, v, buf);
-  const SensorFusionModel& s = row.s;
-  constexpr int kChunk = 128;
-  alignas(32) float rx[kChunk], ry[kChunk], rz[kChunk], t0[kChunk], dz[kChunk], band[kChunk];
-  alignas(32) int count[kChunk];
-  for (int u0 = 0; u0 < s.width; u0 += kChunk) {
-    const int len_px = std::min(kChunk, s.width - u0);
-    const float* depth = row.depth + u0;
-    for (int k = 0; k < len_px; ++k) band[k] = depth[k] > 0.0f ? s.band(depth[k]) : 0.0f;
-    for (int k = 0; k < len_px; ++k) {
-      const float f = float(u0 + k) - s.cx;
-      const Vec3f r = row.row_base + row.du * f;
-      const float b = band[k];
-      const float len = 2.0f * b * r.norm();
-      const int n = int(len) + 2;
-      rx[k] = r.x(), ry[k] = r.y(), rz[k] = r.z();
-      t0[k] = depth[k] - b;
-      dz[k] = 2.0f * b / float(n - 1);
-      count[k] = depth[k] > 0.0f ? n : 0;
-    }
-    for (int k = 0; k < len_px; ++k) {
-      const Vec3f r(rx[k], ry[k], rz[k]);
-      for (int i = 0; i < count[k]; ++i) row.mark_sample(r, t0[k], dz[k], i);
+  SplatChunk c;
+  for (int u0 = 0; u0 < row.s.width; u0 += SplatChunk::kPixels) {
+    splat_setup(row, u0, c);
+    for (int k = 0; k < c.pixels; ++k) {
+      const Vec3f r(c.rx[k], c.ry[k], c.rz[k]);
+      for (int i = 0; i < c.count[k]; ++i) row.mark_sample(r, c.t0[k], c.dz[k], i);
     }
   }
 }
@@ -456,12 +309,16 @@ void integrate_projective(const FusionModel& m, std::span<const int> active, Fus
   std::array<int64_t, kMaxSensors + 1> row_start{};
   for (size_t a = 0; a < active.size(); ++a) row_start[a + 1] = row_start[a] + m.sensor(active[a]).height;
   const int64_t rows = row_start[active.size()];
+  // The AVX2 splat computes voxel indices in 32-bit lanes.
+  const bool use_avx2 = opt.fast_kernels && opt.avx2 && cpu_has_avx2() && m.grid().voxel_count() < (int64_t(1) << 31);
   tbb::parallel_for(tbb::blocked_range<int64_t>(0, rows, 4), [&](const tbb::blocked_range<int64_t>& r) {
     size_t a = 0;
     for (int64_t t = r.begin(); t != r.end(); ++t) {
       while (t >= row_start[a + 1]) ++a;
       const int sensor = active[a];
-      if (opt.fast_kernels)
+      if (use_avx2)
+        splat_row_avx2(m, sensor, int(t - row_start[a]), buffers.sensors[size_t(sensor)]);
+      else if (opt.fast_kernels)
         splat_row_fast(m, sensor, int(t - row_start[a]), buffers.sensors[size_t(sensor)]);
       else
         splat_row(m, sensor, int(t - row_start[a]), buffers.sensors[size_t(sensor)]);
