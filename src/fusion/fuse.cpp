@@ -2,6 +2,9 @@
 
 #include <tbb/parallel_for.h>
 
+#include <immintrin.h>
+
+#include <algorithm>
 #include <array>
 
 #include "fusion/internal/integrators.hpp"
@@ -73,8 +76,40 @@ void fuse(const FusionModel& model, std::span<const DepthFrame* const> frames, F
   internal::combine(model, active, buffers, out);
 }
 
-void classify(const FusedGrid& grid, const FusionConfig& config, BitGrid& occupied, BitGrid& free_space,
-              BitGrid& unknown) {
+namespace {
+
+// Voxels [x0, x0 + n) of one row: bit b set where voxel x0 + b is observed and at or past
+// the threshold (the reference rule, one voxel at a time).
+void classify_bits(const float* l, const uint8_t* c, int x0, int n, float occ_t, float free_t, uint64_t& ow,
+                   uint64_t& fw) {
+  ow = fw = 0;
+  for (int b = 0; b < n; ++b) {
+    const bool seen = c[x0 + b] != 0;
+    ow |= uint64_t(seen && l[x0 + b] >= occ_t) << b;
+    fw |= uint64_t(seen && l[x0 + b] <= free_t) << b;
+  }
+}
+
+// The same for 64 voxels with SSE compares and movemasks (x86-64-v2 has SSE4.2): ordered
+// compares, so NaN is neither, as in the scalar rule.
+void classify_bits64(const float* l, const uint8_t* c, float occ_t, float free_t, uint64_t& ow, uint64_t& fw) {
+  const __m128 ot = _mm_set1_ps(occ_t), ft = _mm_set1_ps(free_t);
+  uint64_t o = 0, f = 0, unseen = 0;
+  for (int q = 0; q < 4; ++q) {
+    const __m128i cc = _mm_loadu_si128(reinterpret_cast<const __m128i*>(c + 16 * q));
+    unseen |= uint64_t(unsigned(_mm_movemask_epi8(_mm_cmpeq_epi8(cc, _mm_setzero_si128())))) << (16 * q);
+  }
+  for (int q = 0; q < 16; ++q) {
+    const __m128 v = _mm_loadu_ps(l + 4 * q);
+    o |= uint64_t(unsigned(_mm_movemask_ps(_mm_cmpge_ps(v, ot)))) << (4 * q);
+    f |= uint64_t(unsigned(_mm_movemask_ps(_mm_cmple_ps(v, ft)))) << (4 * q);
+  }
+  ow = o & ~unseen;
+  fw = f & ~unseen;
+}
+
+void classify_rows(const FusedGrid& grid, const FusionConfig& config, BitGrid& occupied, BitGrid& free_space,
+                   BitGrid& unknown, bool fast) {
   const GridGeometry& g = grid.geometry();
   const float occ_t = float(config.occupied_threshold), free_t = float(config.free_threshold);
   const int nx = g.nx(), words = occupied.words_per_row();
@@ -86,19 +121,27 @@ void classify(const FusedGrid& grid, const FusionConfig& config, BitGrid& occupi
       uint64_t* f = free_space.row(y, z);
       uint64_t* u = unknown.row(y, z);
       for (int w = 0; w < words; ++w) {
-        uint64_t ow = 0, fw = 0;
         const int x0 = w * 64, n = std::min(64, nx - x0);
-        for (int b = 0; b < n; ++b) {
-          const bool seen = c[x0 + b] != 0;
-          ow |= uint64_t(seen && l[x0 + b] >= occ_t) << b;
-          fw |= uint64_t(seen && l[x0 + b] <= free_t) << b;
-        }
-        o[w] = ow;
-        f[w] = fw;
-        u[w] = ~(ow | fw) & unknown.row_word_mask(w);
+        if (fast && n == 64)
+          classify_bits64(l + x0, c + x0, occ_t, free_t, o[w], f[w]);
+        else
+          classify_bits(l, c, x0, n, occ_t, free_t, o[w], f[w]);
+        u[w] = ~(o[w] | f[w]) & unknown.row_word_mask(w);
       }
     }
   });
+}
+
+}  // namespace
+
+void classify(const FusedGrid& grid, const FusionConfig& config, BitGrid& occupied, BitGrid& free_space,
+              BitGrid& unknown) {
+  classify_rows(grid, config, occupied, free_space, unknown, true);
+}
+
+void classify_reference(const FusedGrid& grid, const FusionConfig& config, BitGrid& occupied, BitGrid& free_space,
+                        BitGrid& unknown) {
+  classify_rows(grid, config, occupied, free_space, unknown, false);
 }
 
 }  // namespace cellguard::fusion

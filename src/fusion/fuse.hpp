@@ -29,5 +29,8 @@ void fuse(const FusionModel& model, std::span<const DepthFrame* const> frames,
 // and every voxel no sensor observed, unknown. The three grids partition the volume.
 void classify(const FusedGrid& grid, const FusionConfig& config, BitGrid& occupied,
               BitGrid& free_space, BitGrid& unknown);
+// Its simple twin, one voxel at a time (tests compare the two).
+void classify_reference(const FusedGrid& grid, const FusionConfig& config, BitGrid& occupied,
+                        BitGrid& free_space, BitGrid& unknown);
 
 }  // namespace cellguard::fusion

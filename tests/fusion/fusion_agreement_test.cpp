@@ -2,6 +2,10 @@
 // the per-voxel rule, and order independence / determinism of the fusion.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <limits>
+#include <random>
+
 #include <random>
 
 #include "fusion/internal/integrators.hpp"
@@ -121,6 +125,34 @@ TEST(Fusion, ClassifyPartitionsTheVolume) {
   }
   EXPECT_GT(occ.count(), 1000);
   EXPECT_GT(fr.count(), 50000);
+}
+
+// The SSE classification gives the bits of its one-voxel-at-a-time twin: rows of whole and
+// partial words, values at the thresholds, NaN, unobserved voxels with evidence.
+TEST(Fusion, ClassifyMatchesItsReference) {
+  std::mt19937 rng(8);
+  FusionConfig config;
+  config.occupied_threshold = 0.5;
+  config.free_threshold = -0.3;
+  const std::vector<float> special{0.5f, -0.3f, 0.0f, std::nextafter(0.5f, 0.0f), std::nextafter(-0.3f, 0.0f),
+                                   std::numeric_limits<float>::quiet_NaN(), 3.5f, -2.0f};
+  std::uniform_real_distribution<float> value(-2.0f, 3.5f);
+  std::uniform_int_distribution<int> pick(0, 15), count(0, 3);
+  for (int nx : {1, 63, 64, 65, 130, 200}) {
+    const GridGeometry geo(Vec3d::Zero(), Vec3d(nx * 0.1, 0.7, 0.3), 0.1);
+    fusion::FusedGrid g(geo);
+    for (int64_t i = 0; i < geo.voxel_count(); ++i) {
+      const int p = pick(rng);
+      g.log_odds.data()[i] = p < int(special.size()) ? special[size_t(p)] : value(rng);
+      g.observed_count.data()[i] = uint8_t(count(rng));
+    }
+    BitGrid occ(geo), fr(geo), unk(geo), occ_ref(geo), fr_ref(geo), unk_ref(geo);
+    fusion::classify(g, config, occ, fr, unk);
+    fusion::classify_reference(g, config, occ_ref, fr_ref, unk_ref);
+    EXPECT_TRUE(occ == occ_ref && fr == fr_ref && unk == unk_ref) << "nx " << nx;
+    EXPECT_GT(occ.count(), 0) << "nx " << nx;
+    EXPECT_GT(fr.count(), 0) << "nx " << nx;
+  }
 }
 
 TEST(Fusion, WrongSizedFramesAreIgnored) {

@@ -1,5 +1,5 @@
-// The per-voxel footprint rule over 8 voxels at a time (AVX2), the fast twin of
-// footprint_free in projective_kernel.hpp. Where the footprint's pyramid level, its four
+// The per-voxel rule over 8 voxels at a time (AVX2): the window of row_windows and the
+// footprint rule of footprint_free (projective_kernel.hpp). Where the footprint's pyramid level, its four
 // cells and the summed-area corners are found with a dozen dependent integer steps and eight
 // scattered reads per voxel, the scalar rule runs about 12 ns a voxel; here the index
 // arithmetic runs in lanes and the reads are gathers. Integer steps and float compares
@@ -26,7 +26,7 @@ constexpr int kBatch = 512;
 constexpr int kMaxRow = 64;  // block_voxels <= 64 (FusionModel)
 
 struct Batch {
-  alignas(32) float wi0[kBatch + 8], wi1[kBatch + 8], wj0[kBatch + 8], wj1[kBatch + 8], zfar[kBatch + 8];
+  alignas(32) float cx[kBatch + 8], cy[kBatch + 8], cz[kBatch + 8];  // camera-frame voxel centres
   alignas(32) int32_t in[kBatch + 8];  // -1: footprint inside the image; 0: not (or padding)
   int8_t free[kBatch + 8];
 };
@@ -40,11 +40,28 @@ template <bool kShareRule>
 CG_AVX2 int footprint_mask8(const Kernel& k, const float* cells, const Batch& b, int at) {
   const __m256i zero = _mm256_setzero_si256(), one = _mm256_set1_epi32(1);
   const __m256i on = load_i(b.in + at);
+  // row_windows' arithmetic, operation for operation (lanes outside the image may divide by
+  // zero: they are masked below).
+  const __m256 cx = _mm256_load_ps(b.cx + at), cy = _mm256_load_ps(b.cy + at), cz = _mm256_load_ps(b.cz + at);
+  const __m256 hx = _mm256_set1_ps(k.voxel_half.x()), hy = _mm256_set1_ps(k.voxel_half.y());
+  const __m256 hz = _mm256_set1_ps(k.voxel_half.z()), half = _mm256_set1_ps(0.5f);
+  const __m256 fx = _mm256_set1_ps(k.fx), fy = _mm256_set1_ps(k.fy);
+  const __m256 abs_mask = _mm256_castsi256_ps(_mm256_set1_epi32(0x7fffffff));
+  const __m256 inv_z = _mm256_div_ps(_mm256_set1_ps(1.0f), cz);
+  const __m256 inv_n = _mm256_div_ps(_mm256_set1_ps(1.0f), _mm256_sub_ps(cz, hz));
+  const __m256 xz = _mm256_mul_ps(cx, inv_z), yz = _mm256_mul_ps(cy, inv_z);
+  const __m256 u = _mm256_add_ps(_mm256_mul_ps(fx, xz), _mm256_set1_ps(k.cx));
+  const __m256 v = _mm256_add_ps(_mm256_mul_ps(fy, yz), _mm256_set1_ps(k.cy));
+  const __m256 du =
+      _mm256_mul_ps(_mm256_mul_ps(fx, _mm256_add_ps(hx, _mm256_mul_ps(_mm256_and_ps(xz, abs_mask), hz))), inv_n);
+  const __m256 dv =
+      _mm256_mul_ps(_mm256_mul_ps(fy, _mm256_add_ps(hy, _mm256_mul_ps(_mm256_and_ps(yz, abs_mask), hz))), inv_n);
+  const __m256 zfar = _mm256_add_ps(cz, hz);
   // Lanes outside the image read pixel 0, as in the scalar pass.
-  const __m256i x0 = _mm256_and_si256(on, _mm256_cvttps_epi32(_mm256_load_ps(b.wi0 + at)));
-  const __m256i x1 = _mm256_and_si256(on, _mm256_cvttps_epi32(_mm256_load_ps(b.wi1 + at)));
-  const __m256i y0 = _mm256_and_si256(on, _mm256_cvttps_epi32(_mm256_load_ps(b.wj0 + at)));
-  const __m256i y1 = _mm256_and_si256(on, _mm256_cvttps_epi32(_mm256_load_ps(b.wj1 + at)));
+  const __m256i x0 = _mm256_and_si256(on, _mm256_cvttps_epi32(_mm256_add_ps(_mm256_sub_ps(u, du), half)));
+  const __m256i x1 = _mm256_and_si256(on, _mm256_cvttps_epi32(_mm256_add_ps(_mm256_add_ps(u, du), half)));
+  const __m256i y0 = _mm256_and_si256(on, _mm256_cvttps_epi32(_mm256_add_ps(_mm256_sub_ps(v, dv), half)));
+  const __m256i y1 = _mm256_and_si256(on, _mm256_cvttps_epi32(_mm256_add_ps(_mm256_add_ps(v, dv), half)));
   const __m256i dx = _mm256_sub_epi32(x1, x0), dy = _mm256_sub_epi32(y1, y0);
   // bit_width(m) for 0 <= m < 2^24: the exponent of float(m) plus one (m = 0 gives -126,
   // and s0 is 0 either way).
@@ -73,7 +90,7 @@ CG_AVX2 int footprint_mask8(const Kernel& k, const float* cells, const Batch& b,
                                                  _mm256_i32gather_ps(cells, _mm256_add_epi32(ra, ib), 4)),
                                    _mm256_min_ps(_mm256_i32gather_ps(cells, _mm256_add_epi32(rb, ia), 4),
                                                  _mm256_i32gather_ps(cells, _mm256_add_epi32(rb, ib), 4)));
-  __m256 ok = _mm256_and_ps(_mm256_castsi256_ps(on), _mm256_cmp_ps(_mm256_load_ps(b.zfar + at), lim, _CMP_LT_OQ));
+  __m256 ok = _mm256_and_ps(_mm256_castsi256_ps(on), _mm256_cmp_ps(zfar, lim, _CMP_LT_OQ));
   if constexpr (kShareRule) {
     // returns_in over [x0, x1] x [y0, y1] from the summed-area table (W + 1 columns).
     const __m256i W1 = _mm256_set1_epi32(k.W + 1);
@@ -105,7 +122,7 @@ CG_AVX2 void flush(const Kernel& k, Batch& b, int count, const Row* rows, int n_
   const float* cells = kShareRule ? k.free_returns_pyr.cells : k.free_pyr.cells;
   // Padding lanes up to the next multiple of 8: outside, pixel 0 (the arrays hold 8 more).
   const __m256 zero = _mm256_setzero_ps();
-  for (float* a : {b.wi0, b.wi1, b.wj0, b.wj1, b.zfar}) _mm256_storeu_ps(a + count, zero);
+  for (float* a : {b.cx, b.cy, b.cz}) _mm256_storeu_ps(a + count, zero);
   _mm256_storeu_si256(reinterpret_cast<__m256i*>(b.in + count), _mm256_setzero_si256());
   for (int at = 0; at < count; at += 8) {
     const int mask = footprint_mask8<kShareRule>(k, cells, b, at);
@@ -139,11 +156,10 @@ CG_AVX2 void per_voxel_block_avx2(const GridGeometry& g, const Kernel& k, const 
         count = n_rows = 0;
       }
       const int len = 64 - std::countl_zero(bits);  // voxels [0, len) need their centre
-      row_windows(k, row_start(k, s.lo.x(), y, z), len, b.wi0 + count, b.wi1 + count, b.wj0 + count,
-                  b.wj1 + count, b.zfar + count);
+      Vec3f c = row_start(k, s.lo.x(), y, z);  // stepped as row_windows steps it
+      for (int i = 0; i < len; ++i, c += k.ex) b.cx[count + i] = c.x(), b.cy[count + i] = c.y(), b.cz[count + i] = c.z();
+      for (int i = len; i < n; ++i) b.cx[count + i] = b.cy[count + i] = b.cz[count + i] = 0.0f;
       for (int i = 0; i < n; ++i) b.in[count + i] = -int32_t((bits >> i) & 1);
-      for (int i = len; i < n; ++i)
-        b.wi0[count + i] = b.wi1[count + i] = b.wj0[count + i] = b.wj1[count + i] = b.zfar[count + i] = 0.0f;
       rows[n_rows++] = {row, count};
       count += n;
     }
