@@ -97,7 +97,9 @@ RecordedSensor read_sensor(const YamlValue& v, const WorkcellConfig& wc, const f
   const double pose_err = (c.T_world_sensor.matrix() - w.T_world_sensor.matrix()).cwiseAbs().maxCoeff();
   if (pose_err > 1e-9)
     pose.fail(fmt::format("expected the pose of sensor '{}' in {} (differs by up to {:.3g})", c.id, wc.source_name, pose_err));
-  s.depth_units_per_m = m.required("depth_scale_units_per_m").positive();
+  // 1 (metres) to 10^6 (micrometres) units per metre; 1000 (mm) and 5000 (TUM) are common.
+  // Outside it, 16-bit depths would all be beyond any sensor's range or below a millimetre.
+  s.depth_units_per_m = m.required("depth_scale_units_per_m").number_in(1.0, 1e6);
   s.frames_csv = m.required("frames").path_value(dir);
   m.finish();
   // Everything else (rates, noise, ranges) comes from the workcell.
@@ -133,6 +135,19 @@ void check_image(const fs::path& file, const CsvFile& f, const CsvRow& row, std:
                                    height, h->width_px, h->height_px));
 }
 
+// A stream's consecutive timestamps more than kMaxTimestampStep_s apart: a corrupt
+// timestamp, or a recording that paused. Replayed without a schedule, one timestamp 10^6 s
+// off meant 2 * 10^7 cycles of faults (the replay never finished).
+constexpr double kMaxTimestampStep_s = 60.0;
+
+void check_step(const CsvFile& f, const CsvRow& row, const char* field, double previous_s, double t_s) {
+  if (t_s - previous_s > kMaxTimestampStep_s)
+    internal::csv_fail(f, row, field,
+                       fmt::format("expected at most {} s after the previous row ({}), got {} (a corrupt timestamp? "
+                                   "split a recording that paused)",
+                                   kMaxTimestampStep_s, internal::exact(previous_s), internal::exact(t_s)));
+}
+
 void read_frames(RecordedSensor& s) {
   const CsvFile f = internal::read_csv(s.frames_csv, display_of(s.frames_csv));
   const std::vector<std::string> base{"sequence", "timestamp_s", "depth_file", "intensity_file"};
@@ -154,6 +169,7 @@ void read_frames(RecordedSensor& s) {
       internal::csv_fail(f, row, "timestamp_s",
                          fmt::format("expected timestamps in non-decreasing order, got {} after {}", row.fields[1],
                                      internal::exact(s.frames.back().timestamp_s)));
+    if (!s.frames.empty()) check_step(f, row, "timestamp_s", s.frames.back().timestamp_s, fr.timestamp_s);
     if (row.fields[2].empty()) internal::csv_fail(f, row, "depth_file", "expected a file name, got nothing");
     fr.depth_file = resolve(row.fields[2]);
     fr.intensity_file = resolve(row.fields[3]);
@@ -188,6 +204,7 @@ void read_joint_states(RecordedRobot& r) {
     s.timestamp_s = internal::csv_number(f, row, 0, "time_s");
     if (!r.states.empty() && s.timestamp_s < r.states.back().timestamp_s)
       internal::csv_fail(f, row, "time_s", "expected times in non-decreasing order");
+    if (!r.states.empty()) check_step(f, row, "time_s", r.states.back().timestamp_s, s.timestamp_s);
     if (row.fields[1] != r.id) internal::csv_fail(f, row, "robot", fmt::format("expected '{}', got '{}'", r.id, row.fields[1]));
     for (int j = 0; j < r.joints; ++j) {
       s.q.push_back(internal::csv_number(f, row, size_t(2 + j), header[size_t(2 + j)]));
@@ -225,6 +242,8 @@ void read_schedule(const fs::path& file, RecordingIndex& rec) {
   }
 }
 
+constexpr double kMaxDerivedSpan_s = 24.0 * 3600.0;  // cycles derived from the data: a day at most
+
 // Fills the cycle clock's defaults from the data: start at the first timestamp, run to the last.
 void derive_clock(RecordingIndex& rec, bool has_start, bool has_count) {
   CycleSchedule& c = rec.cycles;
@@ -239,7 +258,18 @@ void derive_clock(RecordingIndex& rec, bool has_start, bool has_count) {
   for (const auto& r : rec.robots)
     if (!r.states.empty()) first = std::min(first, r.states.front().timestamp_s), last = std::max(last, r.states.back().timestamp_s);
   if (!has_start) c.start_s = std::isfinite(first) ? first : 0.0;
-  if (!has_count) c.count = std::isfinite(last) && last >= c.start_s ? int(std::floor((last - c.start_s) / c.period_s + 1e-9)) + 1 : 0;
+  if (has_count || !std::isfinite(last) || last < c.start_s) {
+    if (!has_count) c.count = 0;
+    return;
+  }
+  // Streams that do not overlap (one starts a day after another) would replay as cycles of
+  // faults without end: a day at most unless cycles.count says more.
+  if (last - c.start_s > kMaxDerivedSpan_s || (last - c.start_s) / c.period_s > 1e8)
+    throw ConfigError(fmt::format("{}: cycles: the streams' timestamps span {} s (from {} to {}); expected at most {} s "
+                                  "(set cycles.start_s and cycles.count to replay a part)",
+                                  (rec.dir / "recording.yaml").string(), last - c.start_s, c.start_s, last,
+                                  kMaxDerivedSpan_s));
+  c.count = int(std::floor((last - c.start_s) / c.period_s + 1e-9)) + 1;
 }
 
 }  // namespace

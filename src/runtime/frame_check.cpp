@@ -18,23 +18,25 @@ DepthScan scan_depth(const Image<float>& depth) {
                    1469598103934665603ull ^ 3};
   const float* p = depth.data();
   const int64_t n = depth.size(), n4 = n & ~int64_t(3);
-  bool bad = false;
+  bool bad = false, any = false;
   for (int64_t i = 0; i < n4; i += 4)
     for (int l = 0; l < 4; ++l) {
       uint32_t bits;
       std::memcpy(&bits, p + i + l, 4);
       h[l] = (h[l] ^ bits) * kPrime;
       bad |= !(p[i + l] >= 0.0f) || std::isinf(p[i + l]);
+      any |= p[i + l] > 0.0f;
     }
   for (int64_t i = n4; i < n; ++i) {
     uint32_t bits;
     std::memcpy(&bits, p + i, 4);
     h[0] = (h[0] ^ bits) * kPrime;
     bad |= !(p[i] >= 0.0f) || std::isinf(p[i]);
+    any |= p[i] > 0.0f;
   }
   uint64_t f = h[0];
   for (int l = 1; l < 4; ++l) f = (f ^ h[l]) * kPrime;
-  return {f, bad};
+  return {f, bad, any};
 }
 
 uint64_t depth_fingerprint(const Image<float>& depth) { return scan_depth(depth).fingerprint; }
@@ -79,6 +81,15 @@ void FrameChecker::check(const CycleInput& in, std::vector<char>& usable, std::v
       faults.push_back({FaultKind::invalid_frame, sc.id, "depth image holds NaN, infinite or negative values"});
       continue;
     }
+    // A sensor in a workcell always sees something (floor, fixtures) within its range: a frame
+    // without a single return is a covered lens or an emitter, exposure or driver failure, and
+    // the cell has silently lost a sensor. (A partly blind frame is not flagged: its pixels
+    // without a return leave their space unknown, which the conservative rule handles.)
+    if (!scans_[i].any_return) {
+      faults.push_back({FaultKind::invalid_frame, sc.id,
+                        "no pixel has a depth return (lens covered? emitter, exposure or driver failure?)"});
+      continue;
+    }
     const double age_s = in.time_s - f.timestamp_s;
     if (age_s > cfg_.timing.sync_window_s + 1e-9) {
       faults.push_back({FaultKind::stale_frame, sc.id,
@@ -109,8 +120,28 @@ void FrameChecker::check(const CycleInput& in, std::vector<char>& usable, std::v
   }
 }
 
-std::optional<Fault> check_robot_state(const RobotConfig& robot, int dof, const RobotSample& s, double cycle_time_s,
-                                       double max_age_s) {
+namespace {
+
+// The first joint of a finite state outside its limits or over its speed, as a reason.
+std::optional<std::string> impossible_joint(const RobotModel& model, const RobotSample& s) {
+  for (int k = 0; k < model.dof(); ++k) {
+    const Joint& j = model.joints()[size_t(model.dof_joints()[size_t(k)])];
+    const double q = s.q[size_t(k)], qd = s.qd[size_t(k)];
+    if (j.bounded() && (q < j.lower - kJointLimitSlack || q > j.upper + kJointLimitSlack))
+      return fmt::format("joint {} ({}) at {:.4g} is outside its limits [{:.4g}, {:.4g}]", k, j.name, q, j.lower,
+                         j.upper);
+    if (std::abs(qd) > j.max_velocity * kJointSpeedSlack)
+      return fmt::format("joint {} ({}) moves at {:.4g}, over its velocity limit {:.4g}", k, j.name, qd,
+                         j.max_velocity);
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+std::optional<Fault> check_robot_state(const RobotConfig& robot, const RobotModel& model, const RobotSample& s,
+                                       double cycle_time_s, double max_age_s) {
+  const int dof = model.dof();
   if (!s.present) return Fault{FaultKind::robot_state, robot.id, "no joint state delivered"};
   if (int(s.q.size()) != dof || int(s.qd.size()) != dof)
     return Fault{FaultKind::robot_state, robot.id,
@@ -119,6 +150,7 @@ std::optional<Fault> check_robot_state(const RobotConfig& robot, int dof, const 
   for (int j = 0; j < dof; ++j)
     if (!std::isfinite(s.q[size_t(j)]) || !std::isfinite(s.qd[size_t(j)]))
       return Fault{FaultKind::robot_state, robot.id, fmt::format("joint {} state is not finite", j)};
+  if (auto why = impossible_joint(model, s)) return Fault{FaultKind::robot_state, robot.id, *why};
   const double age_s = cycle_time_s - s.timestamp_s;
   if (!(age_s <= max_age_s + 1e-9))
     return Fault{FaultKind::robot_state, robot.id,

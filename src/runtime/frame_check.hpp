@@ -10,6 +10,7 @@
 
 #include "core/fault.hpp"
 #include "core/workcell_config.hpp"
+#include "robot/robot_model.hpp"
 #include "sensors/frame_source.hpp"
 
 namespace cellguard::runtime {
@@ -19,6 +20,7 @@ namespace cellguard::runtime {
 struct DepthScan {
   uint64_t fingerprint = 0;
   bool corrupt = false;
+  bool any_return = false;  // some pixel has a depth (> 0)
 };
 DepthScan scan_depth(const Image<float>& depth);
 
@@ -43,10 +45,15 @@ class FrameChecker {
   std::vector<DepthScan> scans_;  // this cycle's pixel scan per sensor
 };
 
-// Checks one robot's joint state: present, finite, right size, within limits slack, fresh.
-// Returns the fault, or nothing when the state is usable.
-std::optional<Fault> check_robot_state(const RobotConfig& robot, int dof, const RobotSample& s, double cycle_time_s,
-                                       double max_age_s);
+// Checks one robot's joint state: present, finite, right size, fresh, and physically
+// possible: every bounded joint within its limits (kJointLimitSlack) and no joint faster
+// than its URDF velocity limit (kJointSpeedSlack). A state the arm cannot be in is a broken
+// encoder or corrupt data: the robot would be removed from the grid and its danger zone
+// grown at the wrong place. Returns the fault, or nothing when the state is usable.
+constexpr double kJointLimitSlack = 0.02;  // rad or m beyond a limit (encoder noise, rounding)
+constexpr double kJointSpeedSlack = 1.1;   // factor on the velocity limit (controller overshoot)
+std::optional<Fault> check_robot_state(const RobotConfig& robot, const RobotModel& model, const RobotSample& s,
+                                       double cycle_time_s, double max_age_s);
 
 // A content fingerprint of a depth image (every pixel), to detect frozen drivers that keep
 // re-sending the same image with fresh timestamps.

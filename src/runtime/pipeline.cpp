@@ -178,7 +178,7 @@ void SafetyCycle::stage_check(const CycleInput& in, CycleReport& out) {
   for (size_t r = 0; r < robot_.size(); ++r) {
     static const RobotSample kAbsent{};
     const RobotSample& s = r < in.robots.size() ? in.robots[r] : kAbsent;
-    auto fault = check_robot_state(cfg_.robots[r], p_.robots()[r].dof(), s, in.time_s, cfg_.timing.sync_window_s);
+    auto fault = check_robot_state(cfg_.robots[r], p_.robots()[r], s, in.time_s, cfg_.timing.sync_window_s);
     robot_[r].valid = !fault.has_value();
     if (fault) faults_.push_back(std::move(*fault));
   }

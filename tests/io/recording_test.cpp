@@ -3,6 +3,8 @@
 // around a real TUM Kinect frame, and strict validation of every index file.
 #include <gtest/gtest.h>
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -483,6 +485,22 @@ TEST(Recording, ValidationNamesFileAndKeyPath) {
   d = fresh();
   replace_in_file(d / "kinect" / "frames.csv", "8,10.1,", "8,9.9,");
   expect_error(d, {"frames.csv:3", "non-decreasing"});
+  d = fresh();  // one corrupt timestamp far in the future: a clear error, not days of cycles
+  replace_in_file(d / "kinect" / "frames.csv", "8,10.1,", "8,1000000,");
+  expect_error(d, {"frames.csv:3", "timestamp_s", "expected at most 60 s after the previous row"});
+  d = fresh();  // a scale that puts every 16-bit depth beyond any range (or below a millimetre)
+  replace_in_file(d / "recording.yaml", "depth_scale_units_per_m: 5000", "depth_scale_units_per_m: 1e40");
+  expect_error(d, {"sensors[0].depth_scale_units_per_m", "expected a number in"});
+  d = fresh();
+  replace_in_file(d / "recording.yaml", "depth_scale_units_per_m: 5000", "depth_scale_units_per_m: 1e-40");
+  expect_error(d, {"sensors[0].depth_scale_units_per_m"});
+  d = fresh();  // no gap over 60 s, but more than a day of data and no cycles.count
+  {
+    std::string rows = "sequence,timestamp_s,depth_file,intensity_file\n";
+    for (int i = 0; i <= 1450; ++i) rows += fmt::format("{},{},a.png,\n", i, 60 * i);
+    write_file(d / "kinect" / "frames.csv", rows);
+  }
+  expect_error(d, {"recording.yaml", "cycles", "span 87000 s", "expected at most 86400 s"});
   d = fresh();
   replace_in_file(d / "kinect" / "frames.csv", "depth_file,", "depth,");
   expect_error(d, {"frames.csv:1", "header", "expected 'sequence,timestamp_s,depth_file,intensity_file'"});

@@ -71,6 +71,7 @@ TEST(FrameCheck, EachKindOfBadFrameIsAFaultOfThatSensorOnly) {
       {"negative", [](CycleInput& in) { in.sensors[1].frame.depth_m[5] = -1.0f; }, FaultKind::invalid_frame},
       {"wrong_size", [](CycleInput& in) { in.sensors[1].frame.depth_m = Image<float>(10, 10, 1.0f); },
        FaultKind::invalid_frame},
+      {"blind", [](CycleInput& in) { in.sensors[1].frame.depth_m.fill(0.0f); }, FaultKind::invalid_frame},
   };
   for (const auto& c : cases) {
     Fixture f;
@@ -113,19 +114,50 @@ TEST(FrameCheck, FrozenContentWithFreshTimestampIsAFault) {
 
 TEST(FrameCheck, RobotStateChecks) {
   const WorkcellConfig cfg = testbed_workcell();
+  const RobotModel model = RobotModel::load(cfg.robots[0], cfg.grid());
+  const auto check = [&](const RobotSample& s) { return check_robot_state(cfg.robots[0], model, s, 1.0, 0.05); };
   RobotSample s;
-  EXPECT_TRUE(check_robot_state(cfg.robots[0], 6, s, 1.0, 0.05).has_value());
+  EXPECT_TRUE(check(s).has_value());
   s.present = true;
   s.timestamp_s = 0.99;
   s.q.assign(6, 0.0);
   s.qd.assign(6, 0.0);
-  EXPECT_FALSE(check_robot_state(cfg.robots[0], 6, s, 1.0, 0.05).has_value());
+  EXPECT_FALSE(check(s).has_value());
   s.qd[3] = NAN;
-  EXPECT_TRUE(check_robot_state(cfg.robots[0], 6, s, 1.0, 0.05).has_value());
+  EXPECT_TRUE(check(s).has_value());
   s.qd[3] = 0;
   s.timestamp_s = 0.5;
-  EXPECT_TRUE(check_robot_state(cfg.robots[0], 6, s, 1.0, 0.05).has_value());
+  EXPECT_TRUE(check(s).has_value());
   s.timestamp_s = 1.0;
   s.q.resize(5);
-  EXPECT_TRUE(check_robot_state(cfg.robots[0], 6, s, 1.0, 0.05).has_value());
+  EXPECT_TRUE(check(s).has_value());
+}
+
+// States the arm cannot be in (a broken encoder, a corrupt recording) are faults, at every
+// joint; states at the limits and at the velocity limit are not.
+TEST(FrameCheck, ImpossibleJointStatesAreFaults) {
+  const WorkcellConfig cfg = testbed_workcell();
+  const RobotModel model = RobotModel::load(cfg.robots[0], cfg.grid());
+  RobotSample s;
+  s.present = true;
+  s.timestamp_s = 1.0;
+  for (int k = 0; k < model.dof(); ++k) {
+    const Joint& j = model.joints()[size_t(model.dof_joints()[size_t(k)])];
+    ASSERT_TRUE(j.bounded());
+    s.q.assign(6, 0.0);
+    s.qd.assign(6, 0.0);
+    s.q[size_t(k)] = j.upper;
+    s.qd[size_t(k)] = -j.max_velocity;
+    EXPECT_FALSE(check_robot_state(cfg.robots[0], model, s, 1.0, 0.05).has_value()) << "joint " << k;
+    s.q[size_t(k)] = j.lower - 0.1;
+    auto fault = check_robot_state(cfg.robots[0], model, s, 1.0, 0.05);
+    ASSERT_TRUE(fault.has_value()) << "joint " << k;
+    EXPECT_EQ(fault->kind, FaultKind::robot_state);
+    EXPECT_NE(fault->reason.find("outside its limits"), std::string::npos) << fault->reason;
+    s.q[size_t(k)] = 0.0;
+    s.qd[size_t(k)] = 1.5 * j.max_velocity;
+    fault = check_robot_state(cfg.robots[0], model, s, 1.0, 0.05);
+    ASSERT_TRUE(fault.has_value()) << "joint " << k;
+    EXPECT_NE(fault->reason.find("velocity limit"), std::string::npos) << fault->reason;
+  }
 }
