@@ -9,6 +9,7 @@
 
 #include "app/commands.hpp"
 #include "core/config_error.hpp"
+#include "core/workcell_config.hpp"
 #include "io/draw.hpp"
 #include "io/image_write.hpp"
 #include "robot/danger_zone.hpp"
@@ -112,11 +113,21 @@ int run_property(const RobotModel& m, const TimingConfig& timing, const RobotArg
   return r.escaped_voxels == 0 ? int(exit_ok) : int(exit_internal);
 }
 
+// A 4 m x 4 m x 2.5 m cell with the base at its centre, on the floor. Its voxel size goes
+// through the workcell's own check (set_voxel_size), so that `robot` refuses the same
+// sizes as `run` and `validate` (at most 200 million voxels) instead of running out of memory.
+GridGeometry robot_cell(double voxel_size_m) {
+  WorkcellConfig cell;
+  cell.bounds_min_m = {-2.0, -2.0, -0.25};
+  cell.bounds_max_m = {2.0, 2.0, 2.25};
+  set_voxel_size(cell, voxel_size_m);
+  return cell.grid();
+}
+
 int run_robot(const RobotArgs& a) {
   RobotConfig cfg = robot_config_for(a.urdf, a.max_accel, "robot");
   cfg.geometry = a.visual ? GeometrySource::visual : GeometrySource::collision;
-  // A 4 m x 4 m x 2.5 m cell with the base at its centre, on the floor.
-  const GridGeometry grid({-2.0, -2.0, -0.25}, {2.0, 2.0, 2.25}, a.voxel_size_m);
+  const GridGeometry grid = robot_cell(a.voxel_size_m);
   const RobotModel m = RobotModel::load(cfg, grid);
   print_model(m);
   const TimingConfig timing;
@@ -130,6 +141,7 @@ int run_robot(const RobotArgs& a) {
   for (size_t j = 0; j < q.size(); ++j)
     if (!std::isfinite(q[j]) || !std::isfinite(qd[j]))
       throw ConfigError(fmt::format("--q / --qd: joint {}: expected finite numbers, got {} and {}", j, q[j], qd[j]));
+  if (!a.q.empty()) check_joint_limits(m, q, "--q");
   RobotData d(m);
   BitGrid posed(grid), danger(grid), warning(grid);
   posed_occupancy(m, q, d, posed);

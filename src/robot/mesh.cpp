@@ -4,6 +4,7 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <assimp/config.h>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
@@ -71,6 +72,27 @@ void weld(TriangleMesh& mesh) {
   mesh.triangles = std::move(tris);
 }
 
+// A non-finite vertex must be caught before welding: NaN breaks the weld's ordering
+// (every key compares equal to it), which would silently drop the whole mesh.
+void check_finite(const TriangleMesh& mesh, const std::filesystem::path& file) {
+  auto text = [](const Vec3f& v) { return fmt::format("({} {} {})", v.x(), v.y(), v.z()); };
+  for (size_t t = 0; t < mesh.triangles.size(); ++t)
+    for (const uint32_t i : mesh.triangles[t])
+      if (!mesh.vertices_m[i].allFinite())
+        throw ConfigError(fmt::format("{}: triangle {} (of {}, counted from 0) has a vertex that is not finite: {}",
+                                      file.string(), t, mesh.triangles.size(), text(mesh.vertices_m[i])));
+  // Vertices no triangle uses still count in bounds().
+  for (size_t i = 0; i < mesh.vertices_m.size(); ++i)
+    if (!mesh.vertices_m[i].allFinite())
+      throw ConfigError(fmt::format("{}: vertex {} is not finite: {}", file.string(), i, text(mesh.vertices_m[i])));
+}
+
+void check_scale(const Vec3d& scale, const std::filesystem::path& file) {
+  if (!scale.allFinite() || (scale.array() == 0).any())
+    throw ConfigError(fmt::format("{}: scale ({} {} {}): expected finite, non-zero factors", file.string(),
+                                  scale.x(), scale.y(), scale.z()));
+}
+
 }  // namespace
 
 Aabb TriangleMesh::bounds() const {
@@ -91,6 +113,7 @@ TriangleMesh load_mesh(const std::filesystem::path& file, const Vec3d& scale) {
   std::error_code ec;
   if (!std::filesystem::is_regular_file(file, ec))
     throw ConfigError(file.string() + ": mesh file not found");
+  check_scale(scale, file);
   Assimp::Importer importer;
   // Keep the file's own axes: a URDF mesh is expressed in its link frame, so COLLADA's
   // Z_UP must not be turned into assimp's Y_UP. The <unit> scale is still applied.
@@ -102,12 +125,11 @@ TriangleMesh load_mesh(const std::filesystem::path& file, const Vec3d& scale) {
     throw ConfigError(file.string() + ": cannot read mesh (" + importer.GetErrorString() + ")");
   TriangleMesh mesh;
   collect(*scene, *scene->mRootNode, aiMatrix4x4(), scale, mesh);
+  check_finite(mesh, file);
   fix_winding(mesh, scale);
   weld(mesh);
   if (mesh.empty())
     throw ConfigError(file.string() + ": mesh holds no triangles (expected at least one)");
-  for (const Vec3f& v : mesh.vertices_m)
-    if (!v.allFinite()) throw ConfigError(file.string() + ": mesh has a non-finite vertex");
   return mesh;
 }
 

@@ -1,6 +1,7 @@
 #include "robot/robot_model.hpp"
 
 #include <console_bridge/console.h>
+#include <fmt/format.h>
 #include <spdlog/spdlog.h>
 #include <urdf_parser/urdf_parser.h>
 
@@ -84,6 +85,57 @@ std::filesystem::path resolve_mesh(const std::string& uri, const std::filesystem
   return p.is_absolute() ? p : urdf_dir / p;
 }
 
+// A robot link (or tool) spans at most a few metres: the largest arm links are about
+// 1.5 m. Anything bigger is a unit mistake (CAD exported in millimetres) or a corrupt
+// vertex, and would size the voxel model and the sweep grids absurdly.
+constexpr double kMaxLinkExtent_m = 5.0;
+
+// Throws when the geometry, in its link's (or tool's) frame, reaches farther than
+// kMaxLinkExtent_m from the origin or has a bounding box side longer than that.
+void check_extent(const TriangleMesh& mesh, const std::string& where, std::string_view frame) {
+  double farthest = 0.0;
+  Vec3f farthest_vertex = Vec3f::Zero();
+  size_t beyond = 0;
+  for (const Vec3f& v : mesh.vertices_m) {
+    // Meshes are checked when read; this catches primitives (<box size="nan ..."/>).
+    if (!v.allFinite())
+      throw ConfigError(
+          fmt::format("{}: expected finite geometry, found a vertex ({} {} {})", where, v.x(), v.y(), v.z()));
+    const double r = v.cast<double>().norm();
+    if (r > farthest) farthest = r, farthest_vertex = v;
+    beyond += r > kMaxLinkExtent_m;
+  }
+  const Vec3d size = mesh.bounds().size_m();
+  if (farthest <= kMaxLinkExtent_m && size.maxCoeff() <= kMaxLinkExtent_m) return;
+  std::string found = fmt::format("its bounding box is {:.4g} x {:.4g} x {:.4g} m", size.x(), size.y(), size.z());
+  if (farthest > kMaxLinkExtent_m)
+    found = fmt::format("vertex ({:.4g} {:.4g} {:.4g}) is {:.4g} m from it and {}", farthest_vertex.x(),
+                        farthest_vertex.y(), farthest_vertex.z(), farthest, found);
+  // Most of the mesh out of bounds, yet a thousandth of it would fit: drawn in millimetres.
+  const bool looks_mm = 2 * beyond > mesh.vertices_m.size() && farthest <= 1000 * kMaxLinkExtent_m;
+  throw ConfigError(fmt::format("{}: expected geometry within {} m of the {} origin (bounding box at most {} m), "
+                                "but {}{}",
+                                where, kMaxLinkExtent_m, frame, kMaxLinkExtent_m, found,
+                                looks_mm ? "; it looks 1000 times too large: a mesh in millimetres needs "
+                                           "scale=\"0.001 0.001 0.001\"?"
+                                         : ""));
+}
+
+// How a URDF geometry is named in messages: the file, the link and the <mesh> element.
+std::string geometry_where(const urdf::Geometry& g, const std::filesystem::path& urdf_file, const std::string& link) {
+  std::string where = urdf_file.string() + ": link '" + link + "'";
+  if (g.type != urdf::Geometry::MESH) return where;
+  const auto& m = static_cast<const urdf::Mesh&>(g);
+  where += " <mesh filename=\"" + m.filename + "\"";
+  if (m.scale.x != 1 || m.scale.y != 1 || m.scale.z != 1)
+    where += fmt::format(" scale=\"{} {} {}\"", m.scale.x, m.scale.y, m.scale.z);
+  return where + ">";
+}
+
+std::filesystem::path mesh_path(const urdf::Mesh& m, const std::filesystem::path& urdf_file) {
+  return resolve_mesh(m.filename, urdf_file.parent_path());
+}
+
 TriangleMesh geometry_mesh(const urdf::Geometry& g, const std::filesystem::path& urdf_file,
                            const std::string& link) {
   const std::string where = urdf_file.string() + ": link '" + link + "'";
@@ -100,11 +152,10 @@ TriangleMesh geometry_mesh(const urdf::Geometry& g, const std::filesystem::path&
       return make_sphere(static_cast<const urdf::Sphere&>(g).radius, 2);
     case urdf::Geometry::MESH: {
       const auto& m = static_cast<const urdf::Mesh&>(g);
-      const auto path = resolve_mesh(m.filename, urdf_file.parent_path());
       try {
-        return load_mesh(path, Vec3d(m.scale.x, m.scale.y, m.scale.z));
+        return load_mesh(mesh_path(m, urdf_file), Vec3d(m.scale.x, m.scale.y, m.scale.z));
       } catch (const ConfigError& e) {
-        throw ConfigError(where + " <mesh filename=\"" + m.filename + "\">: " + e.what());
+        throw ConfigError(geometry_where(g, urdf_file, link) + ": " + e.what());
       }
     }
   }
@@ -175,7 +226,13 @@ class RobotModelBuilder {
     TriangleMesh mesh;
     const bool want_visual = cfg_.geometry == GeometrySource::visual;
     auto add = [&](const urdf::GeometrySharedPtr& g, const urdf::Pose& origin) {
-      if (g) append(mesh, transform(geometry_mesh(*g, cfg_.urdf, link.name), to_pose(origin)));
+      if (!g) return;
+      const TriangleMesh in_link = transform(geometry_mesh(*g, cfg_.urdf, link.name), to_pose(origin));
+      std::string where = geometry_where(*g, cfg_.urdf, link.name);
+      if (g->type == urdf::Geometry::MESH)
+        where += " (" + mesh_path(static_cast<const urdf::Mesh&>(*g), cfg_.urdf).string() + ")";
+      check_extent(in_link, where, "link");
+      append(mesh, in_link);
     };
     if (want_visual && !link.visual_array.empty()) {
       for (const auto& v : link.visual_array) add(v->geometry, v->origin);
@@ -294,15 +351,17 @@ class RobotModelBuilder {
       t.id = tc.id;
       t.link = m_.frames_[size_t(f)].link;
       t.T_link_tool = m_.frames_[size_t(f)].T_link_frame * tc.T_link_tool;
+      const std::string where = "robot '" + cfg_.id + "' tool '" + tc.id + "'";
       TriangleMesh local;
       if (tc.box_size_m) local = make_box(*tc.box_size_m);
       else {
         try {
           local = load_mesh(tc.mesh, tc.mesh_scale);
         } catch (const ConfigError& e) {
-          throw ConfigError("robot '" + cfg_.id + "' tool '" + tc.id + "' mesh: " + e.what());
+          throw ConfigError(where + " mesh: " + e.what());
         }
       }
+      check_extent(local, where + (tc.box_size_m ? " box" : " mesh " + tc.mesh.string()), "tool");
       t.mesh = transform(local, t.T_link_tool);
       m_.tools_.push_back(std::move(t));
     }
@@ -319,7 +378,7 @@ class RobotModelBuilder {
     };
     for (size_t k = 0; k < m_.links_.size(); ++k) {
       Link& l = m_.links_[k];
-      l.voxels = voxelize(l.mesh, cell);
+      l.voxels = voxelize_or_throw(l.mesh, cell, file() + ": link '" + l.name + "'");
       if (!l.mesh.empty() && !l.voxels.watertight)
         spdlog::warn("{}: link '{}' mesh is not watertight; its voxel model keeps the surface and fills only enclosed cells",
                      file(), l.name);
@@ -332,10 +391,33 @@ class RobotModelBuilder {
       reach = std::max(reach, chain[k] + extent(l.voxels));
     }
     for (Tool& t : m_.tools_) {
-      t.voxels = voxelize(t.mesh, cell);
+      t.voxels = voxelize_or_throw(t.mesh, cell, "robot '" + cfg_.id + "' tool '" + t.id + "'");
       reach = std::max(reach, chain[size_t(t.link)] + extent(t.voxels));
     }
     m_.reach_bound_m_ = reach + cell;
+    check_sweep_size();
+  }
+
+  static VoxelModel voxelize_or_throw(const TriangleMesh& mesh, double cell, const std::string& where) {
+    try {
+      return voxelize(mesh, cell);
+    } catch (const ConfigError& e) {
+      throw ConfigError(where + ": " + e.what());
+    }
+  }
+
+  // RobotData sizes its sweep grids (kinematics.cpp) as a cube of half-side reach bound +
+  // one voxel around the base, at the fused voxel and at half of it. Refuse a reach (from
+  // joint origins far away, say) that would need more memory than any real cell: 1e9
+  // voxels is 1 GB per half-voxel grid.
+  void check_sweep_size() const {
+    const double s = m_.fused_grid_.voxel_size_m();
+    const double side = std::ceil(2.0 * (m_.reach_bound_m_ + s) / s) + 3.0;
+    if (side * side * side <= 1e9) return;
+    throw ConfigError(fmt::format("{}: robot '{}' reaches up to {:.4g} m from its base, so its sweep grid at {} m "
+                                  "voxels would hold {:.3g} voxels (expected at most 1e9); check the joint origins "
+                                  "and link geometry for unit mistakes",
+                                  file(), cfg_.id, m_.reach_bound_m_, s, side * side * side));
   }
 
   const RobotConfig& cfg_;
@@ -376,6 +458,21 @@ bool RobotModel::within_limits(const std::vector<double>& q, double tol) const {
     if (j.bounded() && (v < j.lower - tol || v > j.upper + tol)) return false;
   }
   return true;
+}
+
+void check_joint_limits(const RobotModel& model, std::span<const double> q, std::string_view source) {
+  if (int(q.size()) != model.dof())
+    throw ConfigError(fmt::format("{}: expected {} joint values (the dof of {}), got {}", source, model.dof(),
+                                  model.urdf().string(), q.size()));
+  for (const Joint& j : model.joints()) {
+    const double v = j.value(q[size_t(j.q_index)]);
+    if (!j.bounded() || (v >= j.lower && v <= j.upper)) continue;
+    throw ConfigError(fmt::format("{}[{}]: joint '{}' of {}: expected a position within its limits "
+                                  "[{:.4f}, {:.4f}] {}, got {:g}{}",
+                                  source, j.q_index, j.name, model.urdf().string(), j.lower, j.upper,
+                                  j.type == JointType::prismatic ? "m" : "rad", v,
+                                  j.is_mimic ? fmt::format(" (mimic of '{}')", j.mimic_of) : ""));
+  }
 }
 
 RobotConfig robot_config_for(const std::filesystem::path& urdf, double max_accel_rad_s2, std::string id) {

@@ -5,6 +5,7 @@
 // are merged into one link; links are stored parents before children.
 #include <cstdint>
 #include <filesystem>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -115,6 +116,11 @@ class RobotModel {
   GridGeometry fused_grid_;
   double reach_bound_m_ = 0.0;
 };
+
+// Throws ConfigError naming `source` (where q came from, e.g. "--q"), the joint, the URDF
+// and the limits when q does not hold dof() values or puts a bounded joint (mimics at the
+// value they follow) outside its limits: such a q is no state the robot can be in.
+void check_joint_limits(const RobotModel& model, std::span<const double> q, std::string_view source);
 
 // A RobotConfig for a URDF with defaults (identity base, collision geometry, the given
 // acceleration for every joint). For the CLI and tests.

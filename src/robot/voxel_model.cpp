@@ -1,8 +1,12 @@
 #include "robot/voxel_model.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
+
+#include "core/config_error.hpp"
 
 namespace cellguard {
 namespace {
@@ -70,15 +74,47 @@ void fill_interior(LocalGrid& g) {
     if (c == 0) c = 3;
 }
 
+// The local grid grows with (mesh size / cell)^3 and the subdivision work with
+// (triangle size / cell)^2 per triangle: both are capped so that a mesh far too big for
+// its cell (a unit mistake, a corrupt vertex) is an error instead of a crash or a hang.
+constexpr double kMaxLocalCells = 2e8;     // bytes of the LocalGrid
+constexpr double kMaxSubTriangles = 2e8;   // leaves of rasterize() over the whole mesh
+
 LocalGrid make_grid(const TriangleMesh& mesh, double cell) {
   const Aabb box = mesh.bounds();
+  // One empty cell of padding on every side so the flood fill can go around. Sized in
+  // double first: the cell counts of a huge mesh overflow int.
+  const Vec3d lo = (box.min_m / cell).array().floor() - 1.0;
+  const Vec3d dims = (box.max_m / cell).array().floor() + 1.0 - lo.array() + 1.0;
+  const bool fits = dims.prod() <= kMaxLocalCells && lo.cwiseAbs().maxCoeff() + dims.maxCoeff() < 1e9;
+  if (!fits)
+    throw ConfigError(fmt::format("mesh bounds [{:.4g} {:.4g} {:.4g}] .. [{:.4g} {:.4g} {:.4g}] m need {:.3g} "
+                                  "cells of {} m for its voxel model (expected at most {:.0e} cells, within 1e9 "
+                                  "cells of the origin)",
+                                  box.min_m.x(), box.min_m.y(), box.min_m.z(), box.max_m.x(), box.max_m.y(),
+                                  box.max_m.z(), dims.prod(), cell, kMaxLocalCells));
   LocalGrid g;
-  // One empty cell of padding on every side so the flood fill can go around.
-  g.lo = (box.min_m / cell).array().floor().cast<int>().matrix() - Vec3i::Ones();
-  const Vec3i hi = (box.max_m / cell).array().floor().cast<int>().matrix() + Vec3i::Ones();
-  g.dims = hi - g.lo + Vec3i::Ones();
+  g.lo = lo.cast<int>();
+  g.dims = dims.cast<int>();
   g.v.assign(size_t(g.dims.prod()), 0);
   return g;
+}
+
+// rasterize() halves every edge until all are below the cell: 4^k leaves for k halvings.
+void check_subdivision_work(const TriangleMesh& mesh, double cell) {
+  double leaves = 0;
+  for (const auto& t : mesh.triangles) {
+    const Vec3f& a = mesh.vertices_m[t[0]];
+    const Vec3f& b = mesh.vertices_m[t[1]];
+    const Vec3f& c = mesh.vertices_m[t[2]];
+    const float e2 = std::max({(a - b).squaredNorm(), (b - c).squaredNorm(), (c - a).squaredNorm()});
+    const double e = std::sqrt(double(e2));
+    if (e >= cell) leaves += std::pow(4.0, std::floor(std::log2(e / cell)) + 1.0);
+  }
+  if (!(leaves <= kMaxSubTriangles))
+    throw ConfigError(fmt::format("mesh triangles are too large for a {} m cell: voxelizing them takes {:.3g} "
+                                  "sub-triangles (expected at most {:.0e})",
+                                  cell, leaves, kMaxSubTriangles));
 }
 
 }  // namespace
@@ -89,6 +125,7 @@ VoxelModel voxelize(const TriangleMesh& mesh, double cell_m) {
   if (mesh.empty()) return vm;
   vm.watertight = is_watertight(mesh);
   LocalGrid g = make_grid(mesh, cell_m);
+  check_subdivision_work(mesh, cell_m);
   for (const auto& t : mesh.triangles)
     rasterize(g, mesh.vertices_m[t[0]].cast<double>(), mesh.vertices_m[t[1]].cast<double>(),
               mesh.vertices_m[t[2]].cast<double>(), cell_m);

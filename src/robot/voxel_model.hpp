@@ -22,7 +22,8 @@ struct VoxelModel {
   double point_radius_m() const { return 0.8660254037844386 * cell_m; }
 };
 
-// Throws nothing for an empty mesh (empty model).
+// Empty model for an empty mesh. Throws ConfigError when the mesh is far too big for the
+// cell (more than 200 million local cells, or 200 million sub-triangles of work).
 VoxelModel voxelize(const TriangleMesh& mesh_link, double cell_m);
 
 // Reference twin: surface cells by brute force (each cell tested against each triangle
