@@ -1,11 +1,13 @@
 #include "core/yaml_reader.hpp"
 
 #include <fmt/format.h>
+#include <yaml-cpp/eventhandler.h>
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <unordered_map>
 
 #include "core/workcell_config.hpp"
 
@@ -22,6 +24,162 @@ bool parse_double(const std::string& s, double& out) {
   char* end = nullptr;
   out = std::strtod(s.c_str(), &end);
   return end == s.c_str() + s.size();
+}
+
+// Rejects a key given twice in one map. It walks the parser's events, not the loaded tree:
+// yaml-cpp keeps both pairs in the tree and node[key] answers the first, so an override
+// appended at the end of a block would be ignored; and an alias in the tree may point at
+// its own ancestor (a tree walk could loop), whereas here an alias is a single event.
+class DuplicateKeyCheck : public YAML::EventHandler {
+ public:
+  explicit DuplicateKeyCheck(std::string_view source) : source_(source) {}
+  int document_line() const { return document_line_; }
+  bool has_content() const { return has_content_; }  // more than an empty document
+
+  void OnDocumentStart(const YAML::Mark& mark) override { document_line_ = mark.line + 1; }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {
+    if (!levels_.empty()) place(nullptr, {});  // a null document is empty
+  }
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override { place(nullptr, {}); }
+  void OnScalar(const YAML::Mark& mark, const std::string&, YAML::anchor_t, const std::string& value) override {
+    place(&value, mark);
+  }
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    open(false);
+  }
+  void OnSequenceEnd() override { levels_.pop_back(); }
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    open(true);
+  }
+  void OnMapEnd() override { levels_.pop_back(); }
+
+ private:
+  struct Level {
+    bool is_map = false;
+    std::string path;        // key path, as YamlValue::path() spells it
+    size_t next_item = 0;    // sequences: index of the next item
+    bool at_key = true;      // maps: the next node is a key
+    std::string key;         // maps: the key of the value that comes next
+    std::unordered_map<std::string, YAML::Mark> key_marks;  // maps: where each key is
+  };
+
+  void open(bool is_map) {
+    Level level;
+    level.is_map = is_map;
+    level.path = place(nullptr, {});
+    levels_.push_back(std::move(level));
+  }
+
+  // Puts a node that starts now into its parent and returns the node's key path.
+  // `scalar` is the node's text when it is a scalar (only scalar keys are compared).
+  std::string place(const std::string* scalar, const YAML::Mark& mark) {
+    has_content_ = true;
+    if (levels_.empty()) return "";
+    Level& parent = levels_.back();
+    if (!parent.is_map) return fmt::format("{}[{}]", parent.path, parent.next_item++);
+    if (!parent.at_key) {
+      parent.at_key = true;
+      return join_path(parent.path, parent.key);
+    }
+    parent.at_key = false;
+    parent.key = scalar ? *scalar : std::string();
+    if (scalar) check_new_key(parent, mark);
+    return parent.path;
+  }
+
+  // Line and column, because two keys of a flow map ({fx: 1, fx: 2}) share a line.
+  static std::string where(const YAML::Mark& mark) {
+    return fmt::format("line {}, column {}", mark.line + 1, mark.column + 1);
+  }
+
+  void check_new_key(Level& map, const YAML::Mark& mark) const {
+    const auto [first, fresh] = map.key_marks.emplace(map.key, mark);
+    if (fresh) return;
+    throw ConfigError(fmt::format("{}: {}: duplicate key (first at {}; again at {}); give each key once", source_,
+                                  join_path(map.path, map.key), where(first->second), where(mark)));
+  }
+
+  std::string source_;
+  std::vector<Level> levels_;
+  int document_line_ = 0;
+  bool has_content_ = false;
+};
+
+// Duplicate keys, and a second document with content (YAML::Load reads only the first, so
+// the rest of the file would be ignored). Parser errors propagate as YAML::Exception.
+void check_structure(const std::string& text, std::string_view source_name) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DuplicateKeyCheck first(source_name);
+  if (!parser.HandleNextDocument(first)) return;
+  while (true) {
+    DuplicateKeyCheck next(source_name);
+    if (!parser.HandleNextDocument(next)) return;
+    if (next.has_content())
+      throw ConfigError(fmt::format("{}:{}: another YAML document ('---') starts here; a config file holds one",
+                                    source_name, next.document_line()));
+  }
+}
+
+// " (is 'voxel_sise_m' on line 12 a typo of it?)" when an unread key of `map` is within a
+// small edit distance of the missing `key`, else "". Stricter than finish()'s did-you-mean
+// (distance <= len/3, at least 1), because the candidate may be a real key read later.
+std::string typo_hint(const YAML::Node& map, std::string_view key, const std::vector<std::string>& known) {
+  std::string best;
+  int best_line = 0;
+  size_t best_d = std::max<size_t>(1, key.size() / 3) + 1;
+  for (const auto& kv : map) {
+    const std::string k = kv.first.Scalar();
+    if (std::find(known.begin(), known.end(), k) != known.end()) continue;
+    const size_t d = edit_distance(k, key);
+    if (d < best_d) best_d = d, best = k, best_line = kv.first.Mark().line + 1;
+  }
+  return best.empty() ? "" : fmt::format(" (is '{}' on line {} a typo of it?)", best, best_line);
+}
+
+std::string_view file_kind(std::filesystem::file_type type) {
+  using std::filesystem::file_type;
+  switch (type) {
+    case file_type::directory: return "a directory";
+    case file_type::fifo: return "a FIFO (named pipe)";
+    case file_type::character: return "a character device";
+    case file_type::block: return "a block device";
+    case file_type::socket: return "a socket";
+    default: return "not a regular file";
+  }
+}
+
+// Checked before opening: opening a FIFO blocks until a writer comes, and a device such as
+// /dev/zero never ends. status() follows symlinks, so a link to a device is caught too.
+void require_regular_file(const std::filesystem::path& file) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::file_status st = fs::status(file, ec);
+  if (st.type() == fs::file_type::not_found)
+    throw ConfigError(fmt::format("{}: cannot open file (no such file)", file.string()));
+  if (ec) throw ConfigError(fmt::format("{}: cannot open file ({})", file.string(), ec.message()));
+  if (st.type() == fs::file_type::regular) return;
+  throw ConfigError(fmt::format("{}: is {}, expected a YAML config file", file.string(), file_kind(st.type())));
+}
+
+// `how_big` is "is 5000000 bytes, more" or, when the size is not known, "holds more".
+[[noreturn]] void fail_too_large(const std::filesystem::path& file, std::string_view how_big) {
+  throw ConfigError(fmt::format("{}: {} than the {} MiB a config file may have", file.string(), how_big,
+                                kMaxConfigFileBytes >> 20));
+}
+
+// Reads at most the cap even when the size on disk said less (a file still growing, or one
+// like /proc's that reports size 0).
+std::string read_capped(std::ifstream& in, const std::filesystem::path& file) {
+  std::string text;
+  char chunk[1 << 16];
+  while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
+    text.append(chunk, size_t(in.gcount()));
+    if (text.size() > kMaxConfigFileBytes) fail_too_large(file, "holds more");
+  }
+  if (in.bad()) throw ConfigError(fmt::format("{}: read error", file.string()));
+  return text;
 }
 
 }  // namespace
@@ -234,7 +392,7 @@ YamlValue MapReader::required(std::string_view key) {
   known_.emplace_back(key);
   const YAML::Node child = value_.node()[std::string(key)];
   YamlValue v(child, std::make_shared<const std::string>(value_.file()), join_path(value_.path(), key));
-  if (!child) v.fail("missing required key");
+  if (!child) v.fail("missing required key" + typo_hint(value_.node(), key, known_));
   return v;
 }
 
@@ -265,7 +423,9 @@ void MapReader::finish() const {
 YamlValue parse_yaml(std::string_view text, std::string_view source_name) {
   auto file = std::make_shared<const std::string>(source_name);
   try {
-    return YamlValue(YAML::Load(std::string(text)), file, "");
+    const std::string text_copy(text);
+    check_structure(text_copy, source_name);
+    return YamlValue(YAML::Load(text_copy), file, "");
   } catch (const YAML::Exception& e) {
     throw ConfigError(fmt::format("{}:{}:{}: YAML syntax error: {}", source_name, e.mark.line + 1,
                                   e.mark.column + 1, e.msg));
@@ -273,11 +433,13 @@ YamlValue parse_yaml(std::string_view text, std::string_view source_name) {
 }
 
 std::string read_config_file(const std::filesystem::path& file) {
+  require_regular_file(file);
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(file, ec);
+  if (!ec && size > kMaxConfigFileBytes) fail_too_large(file, fmt::format("is {} bytes, more", size));
   std::ifstream in(file, std::ios::binary);
   if (!in) throw ConfigError(fmt::format("{}: cannot open file", file.string()));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  return read_capped(in, file);
 }
 
 YamlValue parse_yaml_file(const std::filesystem::path& file) { return parse_yaml(read_config_file(file), file.string()); }

@@ -5,6 +5,7 @@
 // and MapReader::finish() rejects unknown keys with a did-you-mean hint.
 #include <yaml-cpp/yaml.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -71,6 +72,7 @@ class YamlValue {
 class MapReader {
  public:
   explicit MapReader(const YamlValue& value);  // fails unless value is a map
+  // A missing key names an unread key of this map that looks like a typo of it.
   YamlValue required(std::string_view key);
   std::optional<YamlValue> optional(std::string_view key);
   bool has(std::string_view key) const;
@@ -82,11 +84,17 @@ class MapReader {
   std::vector<std::string> known_;
 };
 
-// Parses text (syntax errors become ConfigError "file:line:col: ...").
+// Configs are a few KiB; the cap keeps a mistaken path (a log, a device, a pipe) from eating
+// memory or hanging the start-up.
+inline constexpr std::uintmax_t kMaxConfigFileBytes = std::uintmax_t{4} << 20;  // 4 MiB
+
+// Parses text (syntax errors become ConfigError "file:line:col: ..."). A key given twice in one
+// map, or a second YAML document, is a ConfigError too: yaml-cpp would silently keep only one.
 YamlValue parse_yaml(std::string_view text, std::string_view source_name);
-// The whole file as text; a file that cannot be opened is a ConfigError naming it.
+// The whole file as text. It must be a regular file (after symlinks) of at most
+// kMaxConfigFileBytes; anything else is a ConfigError naming the file and the problem.
 std::string read_config_file(const std::filesystem::path& file);
-// Reads and parses a file; a missing file is a ConfigError naming it.
+// Reads and parses a file, with the errors of both.
 YamlValue parse_yaml_file(const std::filesystem::path& file);
 
 size_t edit_distance(std::string_view a, std::string_view b);

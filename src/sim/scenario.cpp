@@ -312,7 +312,11 @@ Scenario load_scenario_text(std::string_view text, std::string_view source_name,
                    : w == "testbed" ? testbed_workcell()
                                     : load_workcell_file(wc.path_value(base));
     } catch (const ConfigError& e) {
-      wc.fail(fmt::format("cannot load the workcell: {}", e.what()));
+      // A name that is no file is most likely a misspelt embedded workcell.
+      std::error_code ec;
+      const bool no_file = !std::filesystem::exists(wc.path_value(base), ec);
+      wc.fail(fmt::format("cannot load the workcell: {}{}", e.what(),
+                          no_file ? "; the embedded workcells are 'default' and 'testbed'" : ""));
     }
   }
   s.clocks.assign(s.workcell.sensors.size(), SensorClock{});
