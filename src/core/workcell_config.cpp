@@ -10,6 +10,7 @@
 
 #include "core/embedded_files.hpp"
 #include "core/fixture_bounds.hpp"
+#include "core/lens.hpp"
 #include "core/yaml_reader.hpp"
 
 namespace cellguard {
@@ -59,20 +60,89 @@ int WorkcellConfig::robot_index(std::string_view id) const {
 
 namespace {
 
+// A number in [lo, hi] (unit after each bound); outside, the message says why the range is
+// what it is: these values size the protective separation, and a silent units slip would
+// shrink it.
+double bounded(const YamlValue& v, double lo, double hi, std::string_view unit, std::string_view why) {
+  const double x = v.number();
+  if (!(x >= lo && x <= hi))
+    v.fail(fmt::format("expected {:g} to {:g} {} ({}), got {}", lo, hi, unit, why, v.describe()));
+  return x;
+}
+
+// Timing bounds. The danger horizon (TimingConfig::danger_horizon_s) is
+//   sensor_period_s (age of the data a cycle acts on) + processing_latency_s (cycle time to
+//   the command taking effect, run.cpp) + robot_stop_time_s,
+// and the safety radius is max_speed_m_s times it; each bound below keeps one of those
+// terms honest.
+constexpr double kMinPeriod_s = 0.001;  // 1 kHz, the highest frame_rate_hz a sensor may have
+constexpr double kMaxPeriod_s = 1.0;    // a person at 1.6 m/s walks 1.6 m between two looks
+constexpr double kMaxDeadline_s = 1.0;
+
+// Relations between timing values, checked after all are read; the message goes to the key
+// that was written (the first of the pair if both were, the other one if only it was).
+void check_timing_relations(const TimingConfig& t, const YamlValue& timing, const std::optional<YamlValue>& period,
+                            const std::optional<YamlValue>& latency, const std::optional<YamlValue>& sync,
+                            const std::optional<YamlValue>& deadline) {
+  const auto blame = [&](const std::optional<YamlValue>& a, const std::optional<YamlValue>& b) {
+    return a ? *a : b ? *b : timing;
+  };
+  // frame_check.cpp fuses frames up to sync_window_s old (and robot states too): the horizon
+  // covers only one sensor period of that age, so an older frame would leave the person's
+  // motion since its capture outside the safety zone.
+  if (t.sync_window_s > t.sensor_period_s)
+    blame(sync, period).fail(fmt::format(
+        "expected sync_window_s ({}) <= sensor_period_s ({}): the danger horizon counts one sensor period as the age "
+        "of the data a cycle acts on, so frames older than that must not be fused",
+        t.sync_window_s, t.sensor_period_s));
+  // The horizon takes processing_latency_s as the time from cycle time to the command; a
+  // cycle only becomes an overrun fault once it passes cycle_deadline_s, so a deadline
+  // beyond the latency would let a slow cycle act later than the zones assumed.
+  if (t.cycle_deadline_s > t.processing_latency_s)
+    blame(deadline, latency).fail(fmt::format(
+        "expected cycle_deadline_s ({}) <= processing_latency_s ({}): the danger horizon counts processing_latency_s "
+        "as the longest a cycle may take, and a cycle is only a fault once it passes the deadline",
+        t.cycle_deadline_s, t.processing_latency_s));
+}
+
 void read_timing(YamlValue v, TimingConfig& t) {
   MapReader m(v);
-  if (auto x = m.optional("sensor_period_s")) t.sensor_period_s = x->positive();
-  if (auto x = m.optional("processing_latency_s")) t.processing_latency_s = x->non_negative();
-  if (auto x = m.optional("robot_stop_time_s")) t.robot_stop_time_s = x->non_negative();
-  if (auto x = m.optional("sync_window_s")) t.sync_window_s = x->positive();
-  if (auto x = m.optional("cycle_deadline_s")) t.cycle_deadline_s = x->positive();
+  auto period = m.optional("sensor_period_s");
+  if (period)
+    t.sensor_period_s = bounded(*period, kMinPeriod_s, kMaxPeriod_s, "s",
+                                "the safety cycle: no faster than the fastest sensor (1 kHz), and in a cycle of more "
+                                "than 1 s a person walks 1.6 m unobserved, so larger values are a units slip");
+  auto latency = m.optional("processing_latency_s");
+  if (latency) t.processing_latency_s = latency->non_negative();
+  if (auto x = m.optional("robot_stop_time_s")) {
+    t.robot_stop_time_s = x->number();
+    if (!(t.robot_stop_time_s > 0))
+      x->fail(fmt::format("expected a stopping time > 0 s (the robot's measured time from HALT to standstill; no "
+                          "robot stops instantly, and 0 drops the stopping term from the danger zone), got {}",
+                          x->describe()));
+  }
+  auto sync = m.optional("sync_window_s");
+  if (sync) t.sync_window_s = sync->positive();
+  auto deadline = m.optional("cycle_deadline_s");
+  if (deadline) {
+    t.cycle_deadline_s = deadline->positive();
+    if (t.cycle_deadline_s > kMaxDeadline_s)
+      deadline->fail(fmt::format("expected at most {:g} s (a cycle may take this long before it is an overrun "
+                                 "fault; seconds are a typo), got {}", kMaxDeadline_s, deadline->describe()));
+  }
   if (auto x = m.optional("warning_extra_s")) t.warning_extra_s = x->non_negative();
   m.finish();
+  check_timing_relations(t, v, period, latency, sync, deadline);
 }
 
 void read_people(YamlValue v, PeopleConfig& p) {
   MapReader m(v);
-  if (auto x = m.optional("max_speed_m_s")) p.max_speed_m_s = x->positive();
+  // Below 1 m/s or above 5 m/s is a units slip (1.6 m/s is 5.76 km/h); a low value shrinks
+  // the safety zone to nothing.
+  if (auto x = m.optional("max_speed_m_s"))
+    p.max_speed_m_s = bounded(*x, 1.0, 5.0, "m/s",
+                              "a human approach speed; ISO 13855 uses 1.6 m/s walking and 2.0 m/s reaching, other "
+                              "values are a units slip");
   if (auto x = m.optional("min_blob_voxels")) p.min_blob_voxels = x->integer_at_least(1);
   if (auto x = m.optional("connectivity")) p.connectivity = std::stoi(x->one_of({"6", "18", "26"}));
   if (auto x = m.optional("intrusion_allowance_m")) p.intrusion_allowance_m = x->non_negative();
@@ -162,6 +232,18 @@ double principal_point(const YamlValue& v, int side_px) {
   return v.number_in(-double(side_px), 2.0 * double(side_px));
 }
 
+// The lens model must map the whole image one-to-one onto finite rays (lens::lens_problem):
+// otherwise the pixel rays hold NaN or cross, which crashes the ray caster (QA F2) or puts
+// depth at the wrong place.
+void check_lens(const YamlValue& v, const SensorConfig& s) {
+  if (auto problem = lens::lens_problem(s.intrinsics, s.width_px, s.height_px)) {
+    const auto& d = s.intrinsics.distortion;
+    v.fail(fmt::format("expected a distortion [k1, k2, p1, p2, k3] that maps the {} x {} px image one-to-one onto "
+                       "rays, got [{}, {}, {}, {}, {}] ({})",
+                       s.width_px, s.height_px, d[0], d[1], d[2], d[3], d[4], *problem));
+  }
+}
+
 SensorConfig read_sensor(YamlValue v) {
   MapReader m(v);
   SensorConfig s;
@@ -182,6 +264,7 @@ SensorConfig read_sensor(YamlValue v) {
     if (auto d = in.optional("distortion")) {
       const auto k = d->numbers(5);
       std::copy(k.begin(), k.end(), s.intrinsics.distortion.begin());
+      check_lens(*d, s);
     }
     in.finish();
   }

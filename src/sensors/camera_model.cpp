@@ -1,31 +1,22 @@
 #include "sensors/camera_model.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
+
+#include "core/config_error.hpp"
+#include "core/lens.hpp"
 
 namespace cellguard {
 
 CameraModel::CameraModel(const Intrinsics& intrinsics, int width_px, int height_px)
     : k_(intrinsics), width_(width_px), height_(height_px) {}
 
-Vec2d CameraModel::distort(const Vec2d& xy) const {
-  const auto& d = k_.distortion;  // k1 k2 p1 p2 k3
-  const double x = xy.x(), y = xy.y();
-  const double r2 = x * x + y * y;
-  const double radial = 1.0 + r2 * (d[0] + r2 * (d[1] + r2 * d[4]));
-  return {x * radial + 2.0 * d[2] * x * y + d[3] * (r2 + 2.0 * x * x),
-          y * radial + d[2] * (r2 + 2.0 * y * y) + 2.0 * d[3] * x * y};
-}
+Vec2d CameraModel::distort(const Vec2d& xy) const { return lens::distort(k_.distortion, xy); }
 
-Vec2d CameraModel::undistort(const Vec2d& xy_distorted) const {
+std::optional<Vec2d> CameraModel::undistort(const Vec2d& xy_distorted) const {
   if (!has_distortion()) return xy_distorted;
-  // Fixed point of xy = xy_d - (distort(xy) - xy).
-  Vec2d xy = xy_distorted;
-  for (int it = 0; it < 20; ++it) {
-    const Vec2d err = distort(xy) - xy_distorted;
-    xy -= err;
-    if (err.squaredNorm() < 1e-18) break;
-  }
-  return xy;
+  return lens::undistort(k_.distortion, xy_distorted);
 }
 
 bool CameraModel::project(const Vec3d& p, Vec2d& uv) const {
@@ -37,8 +28,14 @@ bool CameraModel::project(const Vec3d& p, Vec2d& uv) const {
 }
 
 Vec3d CameraModel::unproject(const Vec2d& uv) const {
-  const Vec2d xy = undistort({(uv.x() - k_.cx) / k_.fx, (uv.y() - k_.cy) / k_.fy});
-  return {xy.x(), xy.y(), 1.0};
+  const std::optional<Vec2d> xy = undistort({(uv.x() - k_.cx) / k_.fx, (uv.y() - k_.cy) / k_.fy});
+  if (!xy) {
+    const auto& d = k_.distortion;
+    throw ConfigError(fmt::format("intrinsics.distortion [{}, {}, {}, {}, {}]: the lens model folds back or does not "
+                                  "converge at pixel ({:g}, {:g}) of the {} x {} px image (no ray)",
+                                  d[0], d[1], d[2], d[3], d[4], uv.x(), uv.y(), width_, height_));
+  }
+  return {xy->x(), xy->y(), 1.0};
 }
 
 PixelRays::PixelRays(const CameraModel& camera)

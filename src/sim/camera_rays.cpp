@@ -1,32 +1,40 @@
 #include "sim/camera_rays.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
+#include <optional>
+#include <string>
+
+#include "core/config_error.hpp"
+#include "core/lens.hpp"
 
 namespace cellguard::sim {
 
 namespace {
-Vec2d distort(const Intrinsics& k, const Vec2d& xy) {
-  const auto& d = k.distortion;
-  const double x = xy.x(), y = xy.y(), r2 = x * x + y * y;
-  const double radial = 1 + d[0] * r2 + d[1] * r2 * r2 + d[4] * r2 * r2 * r2;
-  return {x * radial + 2 * d[2] * x * y + d[3] * (r2 + 2 * x * x),
-          y * radial + d[2] * (r2 + 2 * y * y) + 2 * d[3] * x * y};
-}
-}  // namespace
 
-Vec2d undistort_pixel(const Intrinsics& k, double u, double v) {
+// The undistorted normalised coordinates of pixel position (u, v), or a ConfigError: a NaN
+// or runaway direction here reaches Embree, which aborts on it (QA F2). Loaded workcells
+// are checked at load (lens::lens_problem); this guards sensors built in code.
+Vec2d ray_xy(const Intrinsics& k, double u, double v, std::string_view sensor_id) {
   const Vec2d target((u - k.cx) / k.fx, (v - k.cy) / k.fy);
   if (!k.has_distortion()) return target;
-  // Fixed-point iteration x <- x + (target - distort(x)); converges for moderate distortion.
-  Vec2d x = target;
-  for (int i = 0; i < 30; ++i) x += target - distort(k, x);
-  return x;
+  if (const std::optional<Vec2d> xy = lens::undistort(k.distortion, target)) return *xy;
+  const auto& d = k.distortion;
+  const std::string who = sensor_id.empty() ? "" : fmt::format("sensor '{}': ", sensor_id);
+  throw ConfigError(fmt::format("{}intrinsics.distortion [{}, {}, {}, {}, {}]: the lens model folds back or does not "
+                                "converge at pixel ({:g}, {:g}) (no ray)",
+                                who, d[0], d[1], d[2], d[3], d[4], u, v));
 }
+
+}  // namespace
+
+Vec2d undistort_pixel(const Intrinsics& k, double u, double v) { return ray_xy(k, u, v, ""); }
 
 bool project_point(const Intrinsics& k, const Vec3d& p, Vec2d& uv) {
   if (p.z() <= 1e-9) return false;
-  const Vec2d xy = distort(k, Vec2d(p.x() / p.z(), p.y() / p.z()));
+  const Vec2d xy = lens::distort(k.distortion, Vec2d(p.x() / p.z(), p.y() / p.z()));
   uv = {k.fx * xy.x() + k.cx, k.fy * xy.y() + k.cy};
   return true;
 }
@@ -87,10 +95,11 @@ CameraRays::CameraRays(const SensorConfig& s) : width_(s.width_px), height_(s.he
   centres_.resize(size_t(width_) * size_t(height_));
   for (int v = 0; v <= height_; ++v)
     for (int u = 0; u <= width_; ++u)
-      corners_[size_t(v) * (size_t(width_) + 1) + size_t(u)] = undistort_pixel(s.intrinsics, u - 0.5, v - 0.5).cast<float>();
+      corners_[size_t(v) * (size_t(width_) + 1) + size_t(u)] =
+          ray_xy(s.intrinsics, u - 0.5, v - 0.5, s.id).cast<float>();
   for (int v = 0; v < height_; ++v)
     for (int u = 0; u < width_; ++u) {
-      const Vec2d c = undistort_pixel(s.intrinsics, u, v);
+      const Vec2d c = ray_xy(s.intrinsics, u, v, s.id);
       centres_[size_t(v) * size_t(width_) + size_t(u)] = Vec3d(c.x(), c.y(), 1.0).normalized().cast<float>();
     }
   // Tile bounds: a footprint direction is normalize(bilinear mix of the pixel's corners), so

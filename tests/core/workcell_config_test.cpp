@@ -137,7 +137,8 @@ INSTANTIATE_TEST_SUITE_P(
                 std::string(kMinimal) + "robots:\n  - id: arm\n    urdf: /nonexistent/robot.urdf\n    max_accel_rad_s2: 5\n",
                 "workcell.yaml: robots[0].urdf: file not found: /nonexistent/robot.urdf"},
         BadCase{"speed_not_positive", std::string(kMinimal) + "people: {max_speed_m_s: 0}\n",
-                "workcell.yaml: people.max_speed_m_s: expected a number > 0, got 0"},
+                "workcell.yaml: people.max_speed_m_s: expected 1 to 5 m/s (a human approach speed; ISO 13855 uses "
+                "1.6 m/s walking and 2.0 m/s reaching, other values are a units slip), got 0"},
         BadCase{"blob_not_integer", std::string(kMinimal) + "people: {min_blob_voxels: 2.5}\n",
                 "workcell.yaml: people.min_blob_voxels: expected an integer >= 1, got 2.5"},
         BadCase{"bad_connectivity", std::string(kMinimal) + "people: {connectivity: 8}\n",

@@ -2,6 +2,8 @@
 
 #include <random>
 
+#include "core/config_error.hpp"
+#include "core/lens.hpp"
 #include "sensors/camera_model.hpp"
 #include "sensors/point_cloud.hpp"
 
@@ -78,6 +80,48 @@ TEST(DepthToPoints, PointsReprojectToTheirPixels) {
     EXPECT_NEAR(uv.y(), double(pc.pixel[size_t(i)] / 64), 1e-3);
     EXPECT_NEAR(pc.points_m[size_t(i)].z(), d[pc.pixel[size_t(i)]], 1e-6);
   }
+}
+
+// One copy of the formula: the camera model is core/lens.hpp's, the one the config check
+// verified at load.
+TEST(CameraModel, DistortionIsTheLensModel) {
+  const CameraModel cam(intrinsics(true), 512, 320);
+  for (const Vec2d& xy : {Vec2d(0.3, -0.2), Vec2d(-0.55, 0.4), Vec2d(0, 0)}) {
+    EXPECT_EQ(cam.distort(xy), lens::distort(intrinsics(true).distortion, xy));
+    EXPECT_EQ(*cam.undistort(xy), *lens::undistort(intrinsics(true).distortion, xy));
+  }
+}
+
+// A Kinect-like lens (640 x 480, strong k2 and k3): rays and pixels agree over the whole image.
+TEST(CameraModel, KinectLikeLensRoundTripsEveryPixel) {
+  const CameraModel cam({525.0, 525.0, 319.5, 239.5, {0.2, -0.5, 0.001, 0.001, 0.3}}, 640, 480);
+  const PixelRays rays(cam);
+  for (int v = 0; v < 480; v += 3)
+    for (int u = 0; u < 640; u += 3) {
+      Vec2d back;
+      ASSERT_TRUE(cam.project(rays.ray(u, v).cast<double>(), back));
+      EXPECT_NEAR((back - Vec2d(u, v)).norm(), 0.0, 1e-3) << u << ", " << v;
+    }
+}
+
+// QA F2: intrinsics built in code (not loaded, so not checked) with a lens that cannot be
+// inverted give a ConfigError naming the pixel, not NaN rays that crash the ray caster.
+TEST(CameraModel, AnInvertibleLensIsRequiredForRays) {
+  const Intrinsics bad{220.0, 231.0, 87.5, 71.5, {-1.0, 0, 0, 0, 0}};
+  const CameraModel cam(bad, 176, 144);
+  EXPECT_FALSE(cam.undistort(Vec2d((-0.5 - 87.5) / 220.0, (-0.5 - 71.5) / 231.0)));
+  try {
+    (void)cam.unproject({0, 0});
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "intrinsics.distortion [-1, 0, 0, 0, 0]: the lens model folds back or does not converge at pixel (0, 0) "
+              "of the 176 x 144 px image (no ray)");
+  }
+  EXPECT_THROW(PixelRays{cam}, ConfigError);
+  // The middle of the image still has its ray.
+  const Vec3d r = cam.unproject({87.5, 71.5});
+  EXPECT_TRUE(r.allFinite());
 }
 
 TEST(Disparity, DepthIsFocalTimesBaselineOverDisparity) {
