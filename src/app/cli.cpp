@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <new>
 #include <string>
 
 #include "app/commands.hpp"
@@ -63,6 +64,12 @@ int run_cli(int argc, char** argv) {
   } catch (const ConfigError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return exit_bad_input;
+  } catch (const std::bad_alloc&) {
+    // The grids scale with the volume over voxel_size_m cubed (and the sensor count):
+    // `cellguard validate` prints the memory of one grid.
+    std::cerr << "error: out of memory: the workcell's grid may be too fine for this machine (a larger voxel_size_m "
+                 "or --voxel-size needs less; `cellguard validate` shows the grid size)\n";
+    return exit_internal;
   } catch (const std::exception& e) {
     std::cerr << "internal error: " << e.what() << "\n";
     return exit_internal;

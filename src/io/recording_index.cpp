@@ -20,12 +20,14 @@ using internal::CsvRow;
 
 namespace {
 
+// The shared reader's checks (a regular file, at most kMaxConfigFileBytes), reported at
+// the recording.yaml key that names the file.
 std::string read_text(const fs::path& file, const YamlValue& where) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) where.fail(fmt::format("cannot open file {}", file.string()));
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  try {
+    return read_config_file(file);
+  } catch (const ConfigError& e) {
+    where.fail(e.what());
+  }
 }
 
 // Rejects unknown keys before any required key is read, so a misspelt key reads
@@ -234,6 +236,10 @@ void read_schedule(const fs::path& file, RecordingIndex& rec) {
     for (size_t k = 0; k < ns + nr; ++k) {
       const size_t n = k < ns ? rec.sensors[k].frames.size() : rec.robots[k - ns].states.size();
       const int64_t v = internal::csv_integer(f, row, 2 + k, header[2 + k], -1);
+      if (v >= int64_t(n) && n == 0)
+        internal::csv_fail(f, row, header[2 + k],
+                           fmt::format("expected -1: its {} has no rows, got {}",
+                                       k < ns ? "frames.csv" : "joint-state CSV", v));
       if (v >= int64_t(n))
         internal::csv_fail(f, row, header[2 + k], fmt::format("expected a row index < {} (or -1), got {}", n, v));
       (k < ns ? c.sensor_rows : c.robot_rows).push_back(int(v));

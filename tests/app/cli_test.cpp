@@ -58,6 +58,10 @@ TEST(Cli, ValidateBadConfigsExitTwo) {
       variant("version: 1", "version: 7"),
       variant("    modality: range\n", ""),
       variant("integrator: projective", "integrator: magic"),
+      // Robot errors only loading the model finds (validate loads it as run does).
+      variant("urdf: ${shared}/data/robots/ur10e/robot.urdf", "urdf: ${shared}/data/robots/ur10e"),
+      variant("max_accel_rad_s2: [4.0, 4.0, 6.0, 8.0, 8.0, 8.0]", "max_accel_rad_s2: [4.0, 4.0, 6.0]"),
+      variant("tools: []", "tools: [{id: gripper, link: no_such_link, box_size_m: [0.1, 0.1, 0.2]}]"),
   };
   for (size_t i = 0; i < bad.size(); ++i)
     EXPECT_EQ(run({"validate", write_config("cg_bad_" + std::to_string(i) + ".yaml", bad[i])}), 2) << i;
@@ -79,6 +83,8 @@ TEST(Cli, BadNumericOptionsExitTwo) {
       {"record", "default", "/tmp/cg_never", "--duration", "0"},
       {"robot", urdf, "--voxel-size", "0"},
       {"robot", urdf, "--q", "0", "0", "0", "0", "0", "nan"},
+      {"robot", urdf, "--q", "1e9", "0", "0", "0", "0", "0"},  // beyond the joint limits
+      {"robot", urdf, "--voxel-size", "1e-4"},                 // it segfaulted (QA, session 11)
       {"robot", urdf, "--max-accel", "-1"},
       {"robot", urdf, "--property-cases", "-5"},
       {"eval", "sensors", "--repetitions", "-2"},
