@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <string>
 
+#include "config_test_util.hpp"
 #include "core/config_error.hpp"
 #include "core/workcell_config.hpp"
 
@@ -15,16 +16,7 @@ using namespace cellguard;
 namespace {
 
 // The testbed's range camera (176 x 144 px), the sensor QA gave its distortions to.
-const char* kCell = R"(version: 1
-bounds_m: {min: [-1, -1, 0], max: [1, 1, 2]}
-voxel_size_m: 0.05
-sensors:
-  - id: cam
-    modality: range
-    resolution: {width_px: 176, height_px: 144}
-    intrinsics: {fx: 220, fy: 231, cx: 87.5, cy: 71.5}
-    T_world_sensor: {translation_m: [0, 0, 2], rpy_rad: [3.14159, 0, 0]}
-)";
+const char* const kCell = config_test::kMinimalWorkcell;
 
 std::string with_lens(const std::string& distortion) {
   std::string s = kCell;
@@ -33,14 +25,7 @@ std::string with_lens(const std::string& distortion) {
   return s;
 }
 
-std::string error_of(const std::string& yaml) {
-  try {
-    load_workcell_text(yaml, "workcell.yaml", std::filesystem::temp_directory_path());
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+std::string error_of(const std::string& yaml) { return config_test::workcell_error(yaml); }
 
 std::string timing(const std::string& values) { return std::string(kCell) + "timing: {" + values + "}\n"; }
 std::string speed(const std::string& v) { return std::string(kCell) + "people: {max_speed_m_s: " + v + "}\n"; }

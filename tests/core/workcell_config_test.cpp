@@ -9,6 +9,7 @@
 #include <string>
 
 #include "core/config_error.hpp"
+#include "config_test_util.hpp"
 #include "core/workcell_config.hpp"
 #include "core/yaml_reader.hpp"
 
@@ -16,24 +17,8 @@ using namespace cellguard;
 
 namespace {
 
-const char* kMinimal = R"(version: 1
-name: test
-bounds_m: {min: [-1, -1, 0], max: [1, 1, 2]}
-voxel_size_m: 0.05
-sensors:
-  - id: cam
-    modality: range
-    resolution: {width_px: 176, height_px: 144}
-    intrinsics: {fx: 220, fy: 231, cx: 87.5, cy: 71.5}
-    T_world_sensor: {translation_m: [0, 0, 2], rpy_rad: [3.14159, 0, 0]}
-)";
-
-std::string replace(std::string s, const std::string& from, const std::string& to) {
-  const auto pos = s.find(from);
-  EXPECT_NE(pos, std::string::npos) << from;
-  if (pos != std::string::npos) s.replace(pos, from.size(), to);
-  return s;
-}
+using config_test::replace;
+const char* const kMinimal = config_test::kMinimalWorkcell;
 
 // The minimal config with a `fixtures:` list of these entries (one per line).
 std::string with_fixtures(std::initializer_list<const char*> entries) {
@@ -42,14 +27,7 @@ std::string with_fixtures(std::initializer_list<const char*> entries) {
   return s;
 }
 
-std::string error_of(const std::string& yaml) {
-  try {
-    load_workcell_text(yaml, "workcell.yaml", std::filesystem::temp_directory_path());
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
+std::string error_of(const std::string& yaml) { return config_test::workcell_error(yaml); }
 
 }  // namespace
 

@@ -12,6 +12,7 @@
 #include <string>
 #include <thread>
 
+#include "config_test_util.hpp"
 #include "core/config_error.hpp"
 #include "core/workcell_config.hpp"
 #include "core/yaml_reader.hpp"
@@ -35,25 +36,9 @@ sensors:
     T_world_sensor: {translation_m: [0, 0, 2], rpy_rad: [3.14159, 0, 0]}
 )";
 
-std::string replace(std::string s, const std::string& from, const std::string& to) {
-  const auto pos = s.find(from);
-  EXPECT_NE(pos, std::string::npos) << from;
-  if (pos != std::string::npos) s.replace(pos, from.size(), to);
-  return s;
-}
-
-std::string error_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const ConfigError& e) {
-    return e.what();
-  }
-  return "(no error)";
-}
-
-std::string workcell_error(const std::string& yaml) {
-  return error_of([&] { load_workcell_text(yaml, "workcell.yaml", fs::temp_directory_path()); });
-}
+using config_test::error_of;
+using config_test::replace;
+using config_test::workcell_error;
 
 std::string parse_error(const std::string& yaml) {
   return error_of([&] { parse_yaml(yaml, "cfg.yaml"); });

@@ -161,12 +161,10 @@ void per_voxel_block_fast(const GridGeometry& g, const Kernel& k, const BitGrid&
   constexpr int kMax = 64;  // block_voxels <= 64 (FusionModel)
   alignas(32) float wi0[kMax], wi1[kMax], wj0[kMax], wj1[kMax], zfar[kMax];
   const int n = s.hi.x() - s.lo.x();
-  const uint64_t row_mask = n >= 64 ? ~0ull : (1ull << n) - 1;
   for (int z = s.lo.z(); z < s.hi.z(); ++z)
     for (int y = s.lo.y(); y < s.hi.y(); ++y) {
       int8_t* row = ev + g.index(s.lo.x(), y, z);
-      // Blocks start at multiples of block_voxels (a power of two <= 64): one word.
-      const uint64_t bits = (inside.row(y, z)[s.lo.x() >> 6] >> (s.lo.x() & 63)) & row_mask;
+      const uint64_t bits = row_inside_bits(inside, s, y, z);
       if (!bits) {
         std::memset(row, 0, size_t(n));
         continue;

@@ -23,7 +23,6 @@ namespace {
 
 // Voxels per batch: a block of 8^3; rows of larger blocks are run in several batches.
 constexpr int kBatch = 512;
-constexpr int kMaxRow = 64;  // block_voxels <= 64 (FusionModel)
 
 struct Batch {
   alignas(32) float cx[kBatch + 8], cy[kBatch + 8], cz[kBatch + 8];  // camera-frame voxel centres
@@ -141,12 +140,10 @@ CG_AVX2 void per_voxel_block_avx2(const GridGeometry& g, const Kernel& k, const 
   Row rows[kBatch];
   int count = 0, n_rows = 0;
   const int n = s.hi.x() - s.lo.x();
-  const uint64_t row_mask = n >= kMaxRow ? ~0ull : (1ull << n) - 1;
   for (int z = s.lo.z(); z < s.hi.z(); ++z)
     for (int y = s.lo.y(); y < s.hi.y(); ++y) {
       int8_t* row = ev + g.index(s.lo.x(), y, z);
-      // Blocks start at multiples of block_voxels (a power of two <= 64): one word.
-      const uint64_t bits = (inside.row(y, z)[s.lo.x() >> 6] >> (s.lo.x() & 63)) & row_mask;
+      const uint64_t bits = row_inside_bits(inside, s, y, z);
       if (!bits) {
         std::memset(row, 0, size_t(n));
         continue;

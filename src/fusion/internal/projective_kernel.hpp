@@ -75,6 +75,14 @@ struct BlockSpan {
   Vec3i lo, hi;
 };
 
+// The inside-the-image bits of row (y, z) of block span s (bit i: voxel s.lo.x + i). Blocks
+// start at multiples of block_voxels (a power of two <= 64), so they are one word's.
+inline uint64_t row_inside_bits(const BitGrid& inside, const BlockSpan& s, int y, int z) {
+  const int n = s.hi.x() - s.lo.x();
+  const uint64_t row_mask = n >= 64 ? ~0ull : (1ull << n) - 1;
+  return (inside.row(y, z)[s.lo.x() >> 6] >> (s.lo.x() & 63)) & row_mask;
+}
+
 // Camera-frame centre of the first voxel of row (y, z) from x = x0; the row's next voxels
 // follow by c += ex (both the reference and the fast rows step exactly so).
 inline Vec3f row_start(const Kernel& k, int x0, int y, int z) {
