@@ -34,6 +34,16 @@ struct Batch {
 
 CG_AVX2 inline __m256i load_i(const int32_t* p) { return _mm256_load_si256(reinterpret_cast<const __m256i*>(p)); }
 
+// table[level] per lane, for level in [0, levels): two in-register permutes for up to 16
+// levels (a 512 px wide image has 10), a gather beyond.
+CG_AVX2 inline __m256i level_lookup(const int32_t* table, int levels, __m256i level) {
+  if (levels > 16) return _mm256_i32gather_epi32(table, level, 4);
+  const __m256i lo = _mm256_permutevar8x32_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(table)), level);
+  const __m256i hi =
+      _mm256_permutevar8x32_epi32(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(table + 8)), level);
+  return _mm256_blendv_epi8(lo, hi, _mm256_cmpgt_epi32(level, _mm256_set1_epi32(7)));
+}
+
 // Bit l of the result: voxel at + l is free (footprint_free and inside the image).
 template <bool kShareRule>
 CG_AVX2 int footprint_mask8(const Kernel& k, const float* cells, const Batch& b, int at) {
@@ -77,8 +87,8 @@ CG_AVX2 int footprint_mask8(const Kernel& k, const float* cells, const Batch& b,
   const __m256i level = _mm256_andnot_si256(
       one_pixel, _mm256_min_epi32(_mm256_add_epi32(s1, one), _mm256_set1_epi32(k.levels - 1)));
   const __m256i s = _mm256_max_epi32(_mm256_sub_epi32(level, one), zero);
-  const __m256i w = _mm256_i32gather_epi32(k.level_width32.data(), level, 4);
-  const __m256i off = _mm256_i32gather_epi32(k.level_offset32.data(), level, 4);
+  const __m256i w = level_lookup(k.level_width32.data(), k.levels, level);
+  const __m256i off = level_lookup(k.level_offset32.data(), k.levels, level);
   const __m256i ia = _mm256_srlv_epi32(x0, s);
   const __m256i ib = _mm256_max_epi32(ia, _mm256_sub_epi32(_mm256_srlv_epi32(x1, s), one));
   const __m256i ja = _mm256_srlv_epi32(y0, s);
@@ -90,6 +100,8 @@ CG_AVX2 int footprint_mask8(const Kernel& k, const float* cells, const Batch& b,
                                    _mm256_min_ps(_mm256_i32gather_ps(cells, _mm256_add_epi32(rb, ia), 4),
                                                  _mm256_i32gather_ps(cells, _mm256_add_epi32(rb, ib), 4)));
   __m256 ok = _mm256_and_ps(_mm256_castsi256_ps(on), _mm256_cmp_ps(zfar, lim, _CMP_LT_OQ));
+  // Most undecided voxels lie behind a surface: skip the return counts when none is free.
+  if (_mm256_testz_ps(ok, ok)) return 0;
   if constexpr (kShareRule) {
     // returns_in over [x0, x1] x [y0, y1] from the summed-area table (W + 1 columns).
     const __m256i W1 = _mm256_set1_epi32(k.W + 1);
