@@ -86,9 +86,10 @@ std::filesystem::path resolve_mesh(const std::string& uri, const std::filesystem
 }
 
 // A robot link (or tool) spans at most a few metres: the largest arm links are about
-// 1.5 m. Anything bigger is a unit mistake (CAD exported in millimetres) or a corrupt
-// vertex, and would size the voxel model and the sweep grids absurdly.
-constexpr double kMaxLinkExtent_m = 5.0;
+// 1.5 m, and the rail of a linear axis (a prismatic base joint) may be 10 m or more. Anything
+// bigger is a unit mistake (CAD exported in millimetres: a 1 m link becomes 1000 m) or a
+// corrupt vertex, and would size the voxel model and the sweep grids absurdly.
+constexpr double kMaxLinkExtent_m = 20.0;
 
 // Throws when the geometry, in its link's (or tool's) frame, reaches farther than
 // kMaxLinkExtent_m from the origin or has a bounding box side longer than that.

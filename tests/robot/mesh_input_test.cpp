@@ -103,7 +103,7 @@ TEST(MeshInput, FarVertexIsRejectedWithTheLinkBound) {
     const fs::path robot = copy_ur10e(dir);
     set_one_vertex(robot / kUpperarm, x);
     const std::string msg = load_error(robot / "robot.urdf");
-    expect_mentions(msg, {"robot.urdf", "link 'upper_arm_link'", "upperarm.stl", "within 5 m of the link origin"});
+    expect_mentions(msg, {"robot.urdf", "link 'upper_arm_link'", "upperarm.stl", "within 20 m of the link origin"});
     // One stray vertex is no unit mistake: no millimetre hint.
     EXPECT_EQ(msg.find("millimetres"), std::string::npos) << msg;
   }
@@ -116,7 +116,7 @@ TEST(MeshInput, MeshInMillimetresGetsAScaleHint) {
     for (int c = 0; c < 3; ++c) p[c] *= 1000.f;
   });
   expect_mentions(load_error(robot / "robot.urdf"),
-                  {"link 'upper_arm_link'", "upperarm.stl", "within 5 m", "scale=\"0.001 0.001 0.001\""});
+                  {"link 'upper_arm_link'", "upperarm.stl", "within 20 m", "scale=\"0.001 0.001 0.001\""});
 }
 
 TEST(MeshInput, UrdfScaleOfAThousandGetsAScaleHint) {
@@ -129,7 +129,7 @@ TEST(MeshInput, UrdfScaleOfAThousandGetsAScaleHint) {
   urdf.replace(at, from.size(), std::string("<mesh filename=\"") + kUpperarm + "\" scale=\"1000 1000 1000\"/>");
   write_bytes(robot / "robot.urdf", urdf);
   expect_mentions(load_error(robot / "robot.urdf"),
-                  {"link 'upper_arm_link'", "scale=\"1000 1000 1000\"", "within 5 m", "scale=\"0.001 0.001 0.001\""});
+                  {"link 'upper_arm_link'", "scale=\"1000 1000 1000\"", "within 20 m", "scale=\"0.001 0.001 0.001\""});
 }
 
 TEST(MeshInput, ZeroScaleIsRejected) {
@@ -169,7 +169,7 @@ TEST(MeshInput, ToolMeshInMillimetresIsRejected) {
     RobotModel::load(c, test::test_grid(0.05));
     FAIL() << "loaded";
   } catch (const ConfigError& e) {
-    expect_mentions(e.what(), {"tool 'gripper'", "wrist3.stl", "within 5 m of the tool origin"});
+    expect_mentions(e.what(), {"tool 'gripper'", "wrist3.stl", "within 20 m of the tool origin"});
   }
 }
 
