@@ -22,19 +22,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const char* kWorkcell = R"(version: 1
-name: test
-bounds_m: {min: [-1, -1, 0], max: [1, 1, 2]}
-voxel_size_m: 0.05
-timing:
-  robot_stop_time_s: 0.25
-sensors:
-  - id: cam
-    modality: range
-    resolution: {width_px: 176, height_px: 144}
-    intrinsics: {fx: 220, fy: 231, cx: 87.5, cy: 71.5}
-    T_world_sensor: {translation_m: [0, 0, 2], rpy_rad: [3.14159, 0, 0]}
-)";
+// The shared minimal workcell with a timing block (the line numbers below count on it).
+const std::string kWorkcell = config_test::replace(config_test::kMinimalWorkcell, "sensors:\n",
+                                                   "timing:\n  robot_stop_time_s: 0.25\nsensors:\n");
 
 using config_test::error_of;
 using config_test::replace;
