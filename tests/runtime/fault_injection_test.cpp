@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <thread>
@@ -152,6 +153,22 @@ TEST(FaultInjection, WrongFrameSize) {
 TEST(FaultInjection, MissingRobotState) {
   auto r = run_with("robot", kCycles, kFrom, kTo, [](CycleInput& in) { in.robots[0].present = false; });
   expect_halt_then_recovery(r, kFrom, kTo, "robot_state");
+}
+
+// A covered lens, a dead emitter: a frame without a single return (session 11's QA found it
+// used silently).
+TEST(FaultInjection, BlindSensor) {
+  auto r = run_with("blind", kCycles, kFrom, kTo, [](CycleInput& in) { in.sensors[2].frame.depth_m.fill(0.0f); });
+  expect_halt_then_recovery(r, kFrom, kTo, "invalid_frame");
+}
+
+// A broken encoder or a corrupt recording: a joint far outside its limits, then one moving
+// five times faster than its URDF limit allows (session 11's QA found both accepted).
+TEST(FaultInjection, ImpossibleJointState) {
+  auto r = run_with("joint_limit", kCycles, kFrom, kTo, [](CycleInput& in) { in.robots[0].q[2] = 10.0; });
+  expect_halt_then_recovery(r, kFrom, kTo, "robot_state");
+  auto v = run_with("joint_speed", kCycles, kFrom, kTo, [](CycleInput& in) { in.robots[0].qd[0] = 5.0 * M_PI; });
+  expect_halt_then_recovery(v, kFrom, kTo, "robot_state");
 }
 
 TEST(FaultInjection, StageThrows) {
