@@ -317,7 +317,7 @@ ToolConfig read_tool(YamlValue v, const std::filesystem::path& base_dir) {
   auto mesh = m.optional("mesh");
   auto box = m.optional("box_size_m");
   if (mesh && box) box->fail("give either mesh or box_size_m, not both");
-  if (!mesh && !box) m.value().fail("missing required key: mesh or box_size_m");
+  if (!mesh && !box) m.fail_missing_one_of({"mesh", "box_size_m"});
   if (mesh) {
     t.mesh = mesh->path_value(base_dir);
     if (!std::filesystem::exists(t.mesh)) mesh->fail(fmt::format("file not found: {}", t.mesh.string()));

@@ -396,6 +396,15 @@ YamlValue MapReader::required(std::string_view key) {
   return v;
 }
 
+void MapReader::fail_missing_one_of(std::initializer_list<std::string_view> keys) const {
+  std::string names, hint;
+  for (const auto key : keys) {
+    names += (names.empty() ? "" : " or ") + std::string(key);
+    if (hint.empty()) hint = typo_hint(value_.node(), key, known_);
+  }
+  value_.fail("missing required key: " + names + hint);
+}
+
 std::optional<YamlValue> MapReader::optional(std::string_view key) {
   known_.emplace_back(key);
   const YAML::Node child = value_.node()[std::string(key)];

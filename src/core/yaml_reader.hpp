@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <initializer_list>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -74,6 +75,9 @@ class MapReader {
   explicit MapReader(const YamlValue& value);  // fails unless value is a map
   // A missing key names an unread key of this map that looks like a typo of it.
   YamlValue required(std::string_view key);
+  // "missing required key: a or b" when a map needs one of several keys and has none; with
+  // the typo hint of the first of them that has a near-miss unread key.
+  [[noreturn]] void fail_missing_one_of(std::initializer_list<std::string_view> keys) const;
   std::optional<YamlValue> optional(std::string_view key);
   bool has(std::string_view key) const;
   void finish() const;  // throws on the first unknown key, with a did-you-mean hint

@@ -156,7 +156,7 @@ RobotProgram read_program(const YamlValue& v, const WorkcellConfig& wc) {
   auto rad = m.optional("waypoints_rad");
   auto deg = m.optional("waypoints_deg");
   if (rad && deg) deg->fail("give either waypoints_rad or waypoints_deg, not both");
-  if (!rad && !deg) m.value().fail("missing required key: waypoints_rad or waypoints_deg");
+  if (!rad && !deg) m.fail_missing_one_of({"waypoints_rad", "waypoints_deg"});
   const YamlValue& w = rad ? *rad : *deg;
   for (const auto& item : w.items()) {
     auto q = item.numbers();
@@ -222,7 +222,7 @@ ScriptSegment read_segment(const YamlValue& v) {
   auto path = m.optional("path_m");
   auto dur = m.optional("duration_s");
   if (path && dur) dur->fail("give either path_m (with speed_m_s) or duration_s, not both");
-  if (!path && !dur) m.value().fail("missing required key: path_m or duration_s");
+  if (!path && !dur) m.fail_missing_one_of({"path_m", "duration_s"});
   if (path) {
     for (const auto& p : path->items()) s.path_m.push_back(vec2(p));
     if (s.path_m.empty()) path->fail_expected("at least one point");

@@ -183,3 +183,19 @@ TEST_F(ReadConfigFile, SizeCap) {
   std::ofstream(file, std::ios::app) << "\n";
   EXPECT_EQ(read_error(file), file.string() + ": is 4194305 bytes, more than the 4 MiB a config file may have");
 }
+
+// A map that needs one of two keys names the near-miss of either (a scenario step without
+// path_m or duration_s, a tool without mesh or box_size_m).
+TEST(YamlRequiredKey, OneOfSeveralNamesTheTypo) {
+  const YamlValue step = parse_yaml("action: stand\nduraton_s: 3\n", "scenario.yaml");
+  MapReader m(step);
+  (void)m.optional("action");
+  EXPECT_EQ(error_of([&] { m.fail_missing_one_of({"path_m", "duration_s"}); }),
+            "scenario.yaml: missing required key: path_m or duration_s (is 'duraton_s' on line 2 a typo of it?)");
+  const YamlValue tool = parse_yaml("id: gripper\nlink: tool0\n", "cell.yaml");
+  MapReader t(tool);
+  (void)t.required("id");
+  (void)t.required("link");
+  EXPECT_EQ(error_of([&] { t.fail_missing_one_of({"mesh", "box_size_m"}); }),
+            "cell.yaml: missing required key: mesh or box_size_m");
+}
