@@ -87,6 +87,12 @@ std::optional<Vec2d> undistort(const Coefficients& d, const Vec2d& xy_distorted)
   return std::nullopt;
 }
 
+std::string no_ray_message(const Coefficients& d, double u, double v) {
+  return fmt::format("intrinsics.distortion [{}, {}, {}, {}, {}]: the lens model folds back or does not converge at "
+                     "pixel ({:g}, {:g})",
+                     d[0], d[1], d[2], d[3], d[4], u, v);
+}
+
 namespace {
 
 // Walks lines of pixel positions, undistorting each and checking the properties that

@@ -25,6 +25,9 @@ Eigen::Matrix2d distort_jacobian(const Coefficients& d, const Vec2d& xy);
 // factor or Jacobian determinant <= 0: a ray across the axis or mirrored, looking away from
 // its pixel).
 std::optional<Vec2d> undistort(const Coefficients& d, const Vec2d& xy_distorted);
+// "intrinsics.distortion [k1, ...]: the lens model folds back or does not converge at pixel
+// (u, v)": the error when undistort() has no ray for a pixel.
+std::string no_ray_message(const Coefficients& d, double u, double v);
 
 // Why this lens cannot serve a width x height image, or nothing. Over the whole image, from
 // pixel corner (-0.5, -0.5) to (w - 0.5, h - 0.5) (every half pixel along the border, where

@@ -59,7 +59,10 @@ std::vector<int32_t> rectify_map(const SensorConfig& s) {
   for (int v = 0; v < s.height_px; ++v)
     for (int u = 0; u < s.width_px; ++u) {
       const Vec2d xy = cam.distort({(u - k.cx) / k.fx, (v - k.cy) / k.fy});
-      const long ru = std::lround(k.fx * xy.x() + k.cx), rv = std::lround(k.fy * xy.y() + k.cy);
+      const double pu = k.fx * xy.x() + k.cx, pv = k.fy * xy.y() + k.cy;
+      // Far outside the image (or not finite): no source pixel; lround would be undefined.
+      if (!(std::abs(pu) < 1e9 && std::abs(pv) < 1e9)) continue;
+      const long ru = std::lround(pu), rv = std::lround(pv);
       if (ru >= 0 && ru < s.width_px && rv >= 0 && rv < s.height_px)
         map[size_t(v) * size_t(s.width_px) + size_t(u)] = int32_t(rv * s.width_px + ru);
     }

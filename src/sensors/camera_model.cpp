@@ -29,12 +29,9 @@ bool CameraModel::project(const Vec3d& p, Vec2d& uv) const {
 
 Vec3d CameraModel::unproject(const Vec2d& uv) const {
   const std::optional<Vec2d> xy = undistort({(uv.x() - k_.cx) / k_.fx, (uv.y() - k_.cy) / k_.fy});
-  if (!xy) {
-    const auto& d = k_.distortion;
-    throw ConfigError(fmt::format("intrinsics.distortion [{}, {}, {}, {}, {}]: the lens model folds back or does not "
-                                  "converge at pixel ({:g}, {:g}) of the {} x {} px image (no ray)",
-                                  d[0], d[1], d[2], d[3], d[4], uv.x(), uv.y(), width_, height_));
-  }
+  if (!xy)
+    throw ConfigError(fmt::format("{} of the {} x {} px image (no ray)", lens::no_ray_message(k_.distortion, uv.x(), uv.y()),
+                                  width_, height_));
   return {xy->x(), xy->y(), 1.0};
 }
 

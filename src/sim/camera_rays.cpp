@@ -21,11 +21,8 @@ Vec2d ray_xy(const Intrinsics& k, double u, double v, std::string_view sensor_id
   const Vec2d target((u - k.cx) / k.fx, (v - k.cy) / k.fy);
   if (!k.has_distortion()) return target;
   if (const std::optional<Vec2d> xy = lens::undistort(k.distortion, target)) return *xy;
-  const auto& d = k.distortion;
   const std::string who = sensor_id.empty() ? "" : fmt::format("sensor '{}': ", sensor_id);
-  throw ConfigError(fmt::format("{}intrinsics.distortion [{}, {}, {}, {}, {}]: the lens model folds back or does not "
-                                "converge at pixel ({:g}, {:g}) (no ray)",
-                                who, d[0], d[1], d[2], d[3], d[4], u, v));
+  throw ConfigError(fmt::format("{}{} (no ray)", who, lens::no_ray_message(k.distortion, u, v)));
 }
 
 }  // namespace

@@ -119,15 +119,20 @@ TEST(MeshInput, MeshInMillimetresGetsAScaleHint) {
                   {"link 'upper_arm_link'", "upperarm.stl", "within 20 m", "scale=\"0.001 0.001 0.001\""});
 }
 
-TEST(MeshInput, UrdfScaleOfAThousandGetsAScaleHint) {
-  test::TempDir dir;
-  const fs::path robot = copy_ur10e(dir);
+// Gives the upper arm's <mesh> in the copied URDF a scale attribute.
+void set_upperarm_scale(const fs::path& robot, const std::string& scale) {
   std::string urdf = read_bytes(robot / "robot.urdf");
   const std::string from = std::string("<mesh filename=\"") + kUpperarm + "\"/>";
   const auto at = urdf.find(from);
   ASSERT_NE(at, std::string::npos);
-  urdf.replace(at, from.size(), std::string("<mesh filename=\"") + kUpperarm + "\" scale=\"1000 1000 1000\"/>");
+  urdf.replace(at, from.size(), std::string("<mesh filename=\"") + kUpperarm + "\" scale=\"" + scale + "\"/>");
   write_bytes(robot / "robot.urdf", urdf);
+}
+
+TEST(MeshInput, UrdfScaleOfAThousandGetsAScaleHint) {
+  test::TempDir dir;
+  const fs::path robot = copy_ur10e(dir);
+  set_upperarm_scale(robot, "1000 1000 1000");
   expect_mentions(load_error(robot / "robot.urdf"),
                   {"link 'upper_arm_link'", "scale=\"1000 1000 1000\"", "within 20 m", "scale=\"0.001 0.001 0.001\""});
 }
@@ -135,10 +140,7 @@ TEST(MeshInput, UrdfScaleOfAThousandGetsAScaleHint) {
 TEST(MeshInput, ZeroScaleIsRejected) {
   test::TempDir dir;
   const fs::path robot = copy_ur10e(dir);
-  std::string urdf = read_bytes(robot / "robot.urdf");
-  const std::string from = std::string("<mesh filename=\"") + kUpperarm + "\"/>";
-  urdf.replace(urdf.find(from), from.size(), std::string("<mesh filename=\"") + kUpperarm + "\" scale=\"1 0 1\"/>");
-  write_bytes(robot / "robot.urdf", urdf);
+  set_upperarm_scale(robot, "1 0 1");
   expect_mentions(load_error(robot / "robot.urdf"), {"upper_arm_link", "upperarm.stl", "scale", "non-zero"});
 }
 
