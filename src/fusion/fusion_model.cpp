@@ -106,7 +106,10 @@ FusionModel::FusionModel(const WorkcellConfig& cfg, const FusionModelOptions& op
   if (!(options.band_sigmas > 0.0) || !(options.band_table_step_m > 0.0))
     throw ConfigError("fusion options: expected band_sigmas > 0 and band_table_step_m > 0");
   int b = options.block_voxels;
-  if (b == 0) b = cfg.voxel_size_m <= 0.03 ? 8 : 4;
+  // 4 voxels at every size: at 2 cm, 8 (16 cm blocks) left more voxels to the per-voxel rule
+  // than the 8x more block classifications cost (static views: two reads of four cells);
+  // 2 loses the row kernels' lanes (docs/fusion.md, session 12).
+  if (b == 0) b = 4;
   if (b < 1 || b > 64 || !std::has_single_bit(unsigned(b)))
     throw ConfigError(fmt::format("fusion options: block_voxels: expected a power of two in [1, 64], got {}", b));
   block_voxels_ = b;

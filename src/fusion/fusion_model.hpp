@@ -32,7 +32,7 @@ struct FusionModelOptions {
   // Hit band half-width b(d) = max(band_sigmas * depth_sigma_m(d), voxel/2, band_min_m).
   double band_sigmas = 2.0;
   // Edge of the blocks the projective integrator classifies whole (power of two);
-  // 0 = automatic (about 16-20 cm: 4 voxels at 5 cm, 8 at 2 cm).
+  // 0 = automatic (4 voxels).
   int block_voxels = 0;
   MixedPixelFilterParams mixed_pixel;
   double band_table_step_m = 0.002;

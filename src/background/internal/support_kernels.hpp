@@ -43,41 +43,40 @@ void reach_disc_reference(const std::vector<uint8_t>& foot, int nx, int ny,
 // remaining holds the passable voxels not reached yet (it must not intersect seeds); on
 // return the reached voxels are seeds ∪ (remaining_in ∖ remaining_out).
 // Word-parallel and bit-identical to grow_geodesic_reference. What makes it fast: one fused
-// pass per round (the 3 x 3 rows around an output row are ORed in y, then z, from a ring of
-// three y-ORed layers, dilated once along x and masked with the remaining row); rows with
-// nothing remaining or no frontier in their 3 x 3 neighbourhood are skipped by per-row
-// flags, and layers farther than one from the frontier by per-layer flags; the layers of a
-// round are split into chunks run with TBB (every output row depends only on the previous
-// round, so the result does not depend on the split). No allocation after construction.
+// pass per round over its own copies of the frontiers, padded with zero rows and layers, so
+// that the 3 x 3 rows around an output row are read without bounds checks, ORed, dilated
+// once along x and masked with the remaining row; with AVX2 (rows up to 256 voxels) a row is
+// one register and has no branch (geodesic_avx2.cpp). Rows with nothing remaining or no
+// frontier in their 3 x 3 neighbourhood are skipped by per-row flags, and layers farther
+// than one from the frontier by per-layer flags; the layers of a round are split into chunks
+// run with TBB (every output row depends only on the previous round, so the result does not
+// depend on the split). No allocation after construction.
 class GeodesicGrowth {
  public:
   GeodesicGrowth() = default;
-  explicit GeodesicGrowth(const GridGeometry& geometry);
+  // allow_avx2: use the AVX2 kernel where the CPU has it and rows are at most 4 words (the
+  // tests turn it off to check the scalar kernel too).
+  explicit GeodesicGrowth(const GridGeometry& geometry, bool allow_avx2 = true);
   // Returns the number of rounds run (rounds that started with a non-empty frontier).
   int grow(const BitGrid& seeds, BitGrid& remaining, int max_rounds);
+  bool uses_avx2() const { return avx2_; }
 
  private:
   static constexpr int kMaxChunks = 8;
-  struct Chunk {
-    std::vector<uint64_t> ybuf;   // 3 layers of ny rows: frontier ORed over y-1..y+1
-    std::vector<uint8_t> yflag;   // 3 * ny: that row is non-empty
-    std::array<uint8_t, 3> ylayer{};
-    std::vector<uint64_t> u;      // one row
-  };
-  void init_flags(const BitGrid& remaining);
-  void run_layers(int z0, int z1, BitGrid& remaining, Chunk& c);
-  template <int kW>
-  void round_layers(int z0, int z1, BitGrid& remaining, Chunk& c);
-  template <int kW>
-  void y_layer(int z, int z0, int z1, Chunk& c) const;
-  void clear_next_layer(int z);
+  size_t padded_row(int y, int z) const { return (size_t(z) + 1) * (size_t(ny_) + 2) + size_t(y) + 1; }
+  void load(const BitGrid& seeds, BitGrid& remaining);
+  void store(BitGrid& remaining) const;
+  void run_layers(int z0, int z1, BitGrid& remaining);
 
-  GridGeometry geometry_;
   int nx_ = 0, ny_ = 0, nz_ = 0, words_ = 0;
-  BitGrid frontier_, next_;
-  std::vector<uint8_t> front_rows_, next_rows_, rem_rows_;  // per row (y + ny z): non-empty
-  std::vector<uint8_t> front_layers_, next_layers_, rem_layers_;
-  std::array<Chunk, kMaxChunks> chunks_;
+  int stride_ = 0;            // words per row of the copies below: 4 with AVX2, else words_
+  bool avx2_ = false;
+  GridGeometry geometry_;
+  std::vector<uint64_t> front_, next_;  // padded (geodesic_round.hpp)
+  std::vector<uint64_t> rem_;           // remaining, when stride_ != words_ (else used in place)
+  uint64_t* rem_rows_words_ = nullptr;  // the remaining rows of this call
+  std::vector<uint8_t> front_rows_, next_rows_, rem_rows_;  // per padded row: non-empty
+  std::vector<uint8_t> front_layers_, next_layers_, rem_layers_;  // per padded layer
 };
 
 // Reference twin of GeodesicGrowth::grow: the loop above with dilate_cube, whole-grid
