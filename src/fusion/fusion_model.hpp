@@ -51,6 +51,10 @@ class BandTable {
     return table_[size_t(i)];
   }
   float max_band_m() const { return table_.empty() ? 0.0f : table_.back(); }
+  // The lookup's pieces, for the AVX2 kernels that gather from the table.
+  float inv_step() const { return inv_step_; }
+  int last() const { return last_; }
+  const float* data() const { return table_.data(); }
 
  private:
   float inv_step_ = 1.0f;

@@ -3,40 +3,85 @@
 #include <fmt/format.h>
 #include <tbb/parallel_for.h>
 
+#include <nmmintrin.h>
+
 #include <cmath>
 #include <cstring>
+#include <limits>
 
 namespace cellguard::runtime {
 
 // Every pixel: noise makes consecutive real frames differ in many pixels, so equality of the
-// whole image is a reliable sign of a frozen source. FNV-1a over the raw bits in four
-// interleaved lanes: one chain of dependent multiplies per pixel made this check take 4.3 ms
-// of the cycle with 18 sensors.
+// whole image is a reliable sign of a frozen source. The fingerprint is CRC-32C (the SSE4.2
+// instruction, in every x86-64-v2 CPU) over the raw bits in four interleaved streams of two
+// pixels each, folded into 64 bits; the value checks run four pixels at a time. FNV-1a's
+// dependent 64-bit multiplies made this check 6 % of the default cell's cycle (18 sensors);
+// a fingerprint only has to tell frames apart, not resist an adversary.
+namespace {
+
+constexpr uint32_t kSeeds[4] = {0x9e3779b9u, 0x7f4a7c15u, 0x85ebca6bu, 0xc2b2ae35u};
+
+uint64_t fold(const uint32_t (&c)[4], int64_t n) {
+  return ((uint64_t(c[0] ^ c[2]) << 32) | (c[1] ^ c[3])) ^ (uint64_t(c[2]) << 13) ^ (uint64_t(n) * 0x100000001b3ull);
+}
+
+// Pixel i's check in scalar form: corrupt (NaN, inf, negative) and has a return (> 0).
+inline void check_pixel(float d, bool& bad, bool& any) {
+  bad |= !(d >= 0.0f) || std::isinf(d);
+  any |= d > 0.0f;
+}
+
+}  // namespace
+
 DepthScan scan_depth(const Image<float>& depth) {
-  constexpr uint64_t kPrime = 1099511628211ull;
-  uint64_t h[4] = {1469598103934665603ull, 1469598103934665603ull ^ 1, 1469598103934665603ull ^ 2,
-                   1469598103934665603ull ^ 3};
   const float* p = depth.data();
-  const int64_t n = depth.size(), n4 = n & ~int64_t(3);
-  bool bad = false, any = false;
-  for (int64_t i = 0; i < n4; i += 4)
+  const int64_t n = depth.size(), n8 = n & ~int64_t(7);
+  uint64_t c[4] = {kSeeds[0], kSeeds[1], kSeeds[2], kSeeds[3]};
+  const __m128 zero = _mm_setzero_ps(), inf = _mm_set1_ps(std::numeric_limits<float>::infinity());
+  __m128 bad = _mm_setzero_ps(), any = _mm_setzero_ps();
+  for (int64_t i = 0; i < n8; i += 8) {
     for (int l = 0; l < 4; ++l) {
-      uint32_t bits;
-      std::memcpy(&bits, p + i + l, 4);
-      h[l] = (h[l] ^ bits) * kPrime;
-      bad |= !(p[i + l] >= 0.0f) || std::isinf(p[i + l]);
-      any |= p[i + l] > 0.0f;
+      uint64_t two;
+      std::memcpy(&two, p + i + 2 * l, 8);
+      c[l] = _mm_crc32_u64(c[l], two);
     }
-  for (int64_t i = n4; i < n; ++i) {
+    for (int h = 0; h < 8; h += 4) {
+      const __m128 d = _mm_loadu_ps(p + i + h);
+      // not (d >= 0) is NaN or negative; +inf is the other corrupt value.
+      bad = _mm_or_ps(bad, _mm_or_ps(_mm_cmpnge_ps(d, zero), _mm_cmpeq_ps(d, inf)));
+      any = _mm_or_ps(any, _mm_cmpgt_ps(d, zero));
+    }
+  }
+  bool is_bad = _mm_movemask_ps(bad) != 0, has_any = _mm_movemask_ps(any) != 0;
+  for (int64_t i = n8; i < n; ++i) {
     uint32_t bits;
     std::memcpy(&bits, p + i, 4);
-    h[0] = (h[0] ^ bits) * kPrime;
-    bad |= !(p[i] >= 0.0f) || std::isinf(p[i]);
-    any |= p[i] > 0.0f;
+    c[0] = _mm_crc32_u32(uint32_t(c[0]), bits);
+    check_pixel(p[i], is_bad, has_any);
   }
-  uint64_t f = h[0];
-  for (int l = 1; l < 4; ++l) f = (f ^ h[l]) * kPrime;
-  return {f, bad, any};
+  const uint32_t c32[4] = {uint32_t(c[0]), uint32_t(c[1]), uint32_t(c[2]), uint32_t(c[3])};
+  return {fold(c32, n), is_bad, has_any};
+}
+
+DepthScan scan_depth_reference(const Image<float>& depth) {
+  const float* p = depth.data();
+  const int64_t n = depth.size(), n8 = n & ~int64_t(7);
+  uint32_t c[4] = {kSeeds[0], kSeeds[1], kSeeds[2], kSeeds[3]};
+  bool bad = false, any = false;
+  // CRC-32C (Castagnoli, reflected polynomial 0x82F63B78) bit by bit, as the instruction does.
+  auto crc_bytes = [](uint32_t crc, const unsigned char* b, int len) {
+    for (int k = 0; k < len; ++k) {
+      crc ^= b[k];
+      for (int bit = 0; bit < 8; ++bit) crc = (crc >> 1) ^ (0x82F63B78u & (0u - (crc & 1u)));
+    }
+    return crc;
+  };
+  for (int64_t i = 0; i < n; ++i) {
+    const int stream = i < n8 ? int((i % 8) / 2) : 0;
+    c[stream] = crc_bytes(c[stream], reinterpret_cast<const unsigned char*>(p + i), 4);
+    check_pixel(p[i], bad, any);
+  }
+  return {fold(c, n), bad, any};
 }
 
 uint64_t depth_fingerprint(const Image<float>& depth) { return scan_depth(depth).fingerprint; }

@@ -23,6 +23,8 @@ struct DepthScan {
   bool any_return = false;  // some pixel has a depth (> 0)
 };
 DepthScan scan_depth(const Image<float>& depth);
+// The same scan pixel by pixel, the CRC bit by bit (its twin; test FrameCheck.ScanMatchesItsReference).
+DepthScan scan_depth_reference(const Image<float>& depth);
 
 // Remembers what each sensor delivered last cycle, to catch frozen (repeated) frames.
 class FrameChecker {

@@ -3,6 +3,7 @@
 // (geometry every cycle), the reference per-voxel rule and the reference splat.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <limits>
 #include <random>
 
@@ -17,13 +18,14 @@ using fusion::internal::ProjectiveOptions;
 
 // Preprocesses `frames` into both buffers and integrates with the fast kernels into one and
 // the reference twins into the other; the evidence grids and block states must be equal.
-// avx2: the AVX2 per-voxel pass and splat where the CPU has AVX2, else the SSE ones.
+// avx2: the AVX2 preprocessing, per-voxel pass and splat where the CPU has AVX2, else the
+// SSE / scalar ones.
 void integrate_both(const fusion::FusionModel& model, const std::vector<DepthFrame>& frames,
                     fusion::FusionBuffers& fast, fusion::FusionBuffers& slow, bool shortcuts, bool avx2) {
   std::vector<int> active;
   for (int i = 0; i < model.sensor_count(); ++i) {
-    fusion::internal::preprocess(model.sensor(i), frames[size_t(i)], fast.sensors[size_t(i)]);
-    fusion::internal::preprocess(model.sensor(i), frames[size_t(i)], slow.sensors[size_t(i)]);
+    fusion::internal::preprocess(model.sensor(i), frames[size_t(i)], fast.sensors[size_t(i)], avx2);
+    fusion::internal::preprocess(model.sensor(i), frames[size_t(i)], slow.sensors[size_t(i)], false);
     active.push_back(i);
   }
   fusion::internal::integrate_projective(model, active, fast,
@@ -116,6 +118,53 @@ TEST(FastKernels, SameBitsAsTheReferenceOverRandomCycles) {
       integrate_both(model, frames, fast, slow, true, avx2);
       expect_same(model, fast, slow,
                   "trial " + std::to_string(trial) + " cycle " + std::to_string(cycle) + " avx2 " + std::to_string(avx2));
+    }
+  }
+}
+
+// preprocess's AVX2 per-pixel loops (rectification, range test, band lookup) against the
+// scalar ones on random depths: no return, NaN, inf, negative, beyond either range limit,
+// exactly at them, and image widths that are not a multiple of 8 lanes; with a distorted
+// lens (rectify map) and without, under both freeing rules.
+TEST(FastKernels, PreprocessAvx2MatchesTheScalarLoops) {
+  std::mt19937 rng(77);
+  std::uniform_real_distribution<float> depth(0.0f, 12.0f);
+  std::uniform_int_distribution<int> kind(0, 9);
+  for (int trial = 0; trial < 8; ++trial) {
+    WorkcellConfig c = testbed_workcell();
+    c.fusion.free_min_return_share = trial % 2 ? 1.0 : 0.25;
+    for (auto& sc : c.sensors) {
+      sc.width_px -= trial;  // 0..7 pixels short of a multiple of 8
+      sc.intrinsics.cx -= 0.5 * trial;
+      if (trial >= 4) sc.intrinsics.distortion = {-0.2, 0.05, 0.001, -0.001, 0.0};
+    }
+    const fusion::FusionModel model(c);
+    fusion::FusionBuffers vec(model), ref(model);
+    for (int i = 0; i < model.sensor_count(); ++i) {
+      const SensorConfig& sc = c.sensors[size_t(i)];
+      DepthFrame f;
+      f.depth_m = Image<float>(sc.width_px, sc.height_px);
+      for (int64_t k = 0; k < f.depth_m.size(); ++k) {
+        const std::array<float, 10> special{0.0f, std::numeric_limits<float>::quiet_NaN(),
+                                            std::numeric_limits<float>::infinity(), -1.0f, float(sc.min_range_m),
+                                            float(sc.max_range_m), float(sc.max_range_m) * 1.01f,
+                                            float(sc.min_range_m) * 0.99f, depth(rng), depth(rng)};
+        f.depth_m.data()[k] = special[size_t(kind(rng))];
+      }
+      auto& a = vec.sensors[size_t(i)];
+      auto& b = ref.sensors[size_t(i)];
+      fusion::internal::preprocess(model.sensor(i), f, a, true);
+      fusion::internal::preprocess(model.sensor(i), f, b, false);
+      const std::string what = "trial " + std::to_string(trial) + " sensor " + std::to_string(i);
+      EXPECT_EQ(a.valid_pixels, b.valid_pixels) << what;
+      EXPECT_GT(b.valid_pixels, 0) << what;
+      EXPECT_EQ(0, std::memcmp(a.depth_m.data(), b.depth_m.data(), size_t(a.depth_m.size()) * 4)) << what;
+      EXPECT_EQ(0, std::memcmp(a.free_limit.data(), b.free_limit.data(), a.free_limit.size() * 4)) << what;
+      EXPECT_EQ(0, std::memcmp(a.occ_limit.data(), b.occ_limit.data(), a.occ_limit.size() * 4)) << what;
+      EXPECT_EQ(a.free_limit_returns.size(), b.free_limit_returns.size()) << what;
+      EXPECT_EQ(0, std::memcmp(a.free_limit_returns.data(), b.free_limit_returns.data(),
+                               a.free_limit_returns.size() * 4)) << what;
+      EXPECT_EQ(a.returns_sat, b.returns_sat) << what;
     }
   }
 }

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <random>
 
 #include "core/workcell_config.hpp"
@@ -160,4 +161,42 @@ TEST(FrameCheck, ImpossibleJointStatesAreFaults) {
     ASSERT_TRUE(fault.has_value()) << "joint " << k;
     EXPECT_NE(fault->reason.find("velocity limit"), std::string::npos) << fault->reason;
   }
+}
+
+// The SSE4.2 scan against its bit-by-bit twin on random images (sizes that are and are not
+// multiples of 8 pixels, special values), and the fingerprint tells frames apart: one pixel's
+// lowest bit, two pixels swapped, and the same pixels in an image of another size.
+TEST(FrameCheck, ScanMatchesItsReference) {
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<float> d(0.0f, 8.0f);
+  std::uniform_int_distribution<int> kind(0, 19);
+  const float special[4] = {0.0f, std::nanf(""), INFINITY, -0.5f};
+  for (int trial = 0; trial < 40; ++trial) {
+    Image<float> img(1 + trial * 7, 1 + trial % 5);
+    for (int64_t k = 0; k < img.size(); ++k) img[k] = kind(rng) < 4 && trial % 3 == 0 ? special[kind(rng) % 4] : d(rng);
+    const DepthScan fast = scan_depth(img), ref = scan_depth_reference(img);
+    EXPECT_EQ(fast.fingerprint, ref.fingerprint) << trial;
+    EXPECT_EQ(fast.corrupt, ref.corrupt) << trial;
+    EXPECT_EQ(fast.any_return, ref.any_return) << trial;
+    if (img.size() < 2) continue;
+    Image<float> other = img;
+    uint32_t bits;
+    std::memcpy(&bits, &other[0], 4);
+    bits ^= 1u;
+    std::memcpy(&other[0], &bits, 4);
+    EXPECT_NE(scan_depth(other).fingerprint, fast.fingerprint) << trial;
+    other = img;
+    std::swap(other[0], other[other.size() - 1]);
+    if (other[0] != img[0]) {
+      EXPECT_NE(scan_depth(other).fingerprint, fast.fingerprint) << trial;
+    }
+  }
+  Image<float> a(16, 2), b(32, 1);
+  for (int64_t k = 0; k < a.size(); ++k) a[k] = b[k] = 0.0f;
+  EXPECT_NE(scan_depth(a).fingerprint, scan_depth(Image<float>(8, 2)).fingerprint);
+  EXPECT_FALSE(scan_depth(a).any_return);
+  b[31] = INFINITY;
+  EXPECT_TRUE(scan_depth(b).corrupt);
+  b[31] = -0.0f;
+  EXPECT_FALSE(scan_depth(b).corrupt);  // -0 >= 0: a "no return" written with its sign bit
 }

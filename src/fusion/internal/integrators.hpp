@@ -10,7 +10,8 @@ namespace cellguard::fusion::internal {
 
 // Mixed-pixel filter (range cameras), rectification (distorted lenses), per-pixel free /
 // occupied limits d -+ band(d) and their min / max pyramids.
-void preprocess(const SensorFusionModel& sensor, const DepthFrame& frame, SensorBuffers& buf);
+// avx2: the per-pixel loops in AVX2 where the CPU has it (same bits; false runs their twins).
+void preprocess(const SensorFusionModel& sensor, const DepthFrame& frame, SensorBuffers& buf, bool avx2 = true);
 
 // The static per-sensor tables of the projective integrator (built by FusionModel).
 ProjectiveView projective_view(const FusionModel& model, int sensor);

@@ -224,7 +224,7 @@ void splat_row(const FusionModel& m, int sensor, int v, SensorBuffers& buf) {
     const float b = row.s.band(d);
     // Samples along [d - b, d + b] at most one voxel apart (a voxel the band only clips
     // at a corner may be missed; the ray-cast reference marks it).
-    const float len = 2.0f * b * r.norm();
+    const float len = 2.0f * b * ray_norm(r);
     const int n = int(len) + 2;
     const float dz = 2.0f * b / float(n - 1);
     for (int i = 0; i < n; ++i) row.mark_sample(r, d - b, dz, i);

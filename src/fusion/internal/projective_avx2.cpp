@@ -175,6 +175,48 @@ CG_AVX2 void per_voxel_block_avx2(const GridGeometry& g, const Kernel& k, const 
   if (n_rows) flush<kShareRule>(k, b, count, rows, n_rows, n, free_units);
 }
 
+// splat_setup (projective_kernel.hpp) 8 pixels at a time: the band table read by a gather,
+// the ray, its norm (ray_norm), the sample count and spacing with the scalar set-up's
+// operations in the same order, so the same floats; with a square root and a division per
+// pixel, the scalar set-up was about half of the splat. Lanes past the row's end get count 0.
+CG_AVX2 void splat_setup_avx2(const SplatRow& row, int u0, SplatChunk& c) {
+  const SensorFusionModel& s = row.s;
+  c.pixels = std::min(SplatChunk::kPixels, s.width - u0);
+  const float* depth = row.depth + u0;
+  const __m256 zero = _mm256_setzero_ps(), two = _mm256_set1_ps(2.0f);
+  const __m256 inv_step = _mm256_set1_ps(s.band.inv_step()), last_f = _mm256_set1_ps(float(s.band.last()));
+  const __m256i last = _mm256_set1_epi32(s.band.last()), one = _mm256_set1_epi32(1), two_i = _mm256_set1_epi32(2);
+  const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+  const __m256 bx = _mm256_set1_ps(row.row_base.x()), by = _mm256_set1_ps(row.row_base.y()),
+               bz = _mm256_set1_ps(row.row_base.z());
+  const __m256 dx = _mm256_set1_ps(row.du.x()), dy = _mm256_set1_ps(row.du.y()), dz = _mm256_set1_ps(row.du.z());
+  for (int k = 0; k < c.pixels; k += 8) {
+    const __m256i live = _mm256_cmpgt_epi32(_mm256_set1_epi32(c.pixels - k), lane);
+    const __m256 d = _mm256_maskload_ps(depth + k, live);
+    const __m256 hit = _mm256_cmp_ps(d, zero, _CMP_GT_OQ);
+    const __m256 f = _mm256_mul_ps(d, inv_step);  // BandTable::operator()
+    const __m256i idx = _mm256_blendv_epi8(last, _mm256_add_epi32(_mm256_cvttps_epi32(f), one),
+                                           _mm256_castps_si256(_mm256_cmp_ps(f, last_f, _CMP_LT_OQ)));
+    const __m256 b = _mm256_mask_i32gather_ps(zero, s.band.data(), idx, hit, 4);
+    const __m256 col = _mm256_sub_ps(_mm256_cvtepi32_ps(_mm256_add_epi32(_mm256_set1_epi32(u0 + k), lane)),
+                                     _mm256_set1_ps(s.cx));
+    const __m256 rx = _mm256_add_ps(bx, _mm256_mul_ps(dx, col));
+    const __m256 ry = _mm256_add_ps(by, _mm256_mul_ps(dy, col));
+    const __m256 rz = _mm256_add_ps(bz, _mm256_mul_ps(dz, col));
+    const __m256 norm = _mm256_sqrt_ps(
+        _mm256_add_ps(_mm256_mul_ps(rx, rx), _mm256_add_ps(_mm256_mul_ps(ry, ry), _mm256_mul_ps(rz, rz))));
+    const __m256 width = _mm256_mul_ps(two, b);
+    const __m256i n = _mm256_add_epi32(_mm256_cvttps_epi32(_mm256_mul_ps(width, norm)), two_i);
+    _mm256_store_ps(c.band + k, b);
+    _mm256_store_ps(c.rx + k, rx);
+    _mm256_store_ps(c.ry + k, ry);
+    _mm256_store_ps(c.rz + k, rz);
+    _mm256_store_ps(c.t0 + k, _mm256_sub_ps(d, b));
+    _mm256_store_ps(c.dz + k, _mm256_div_ps(width, _mm256_cvtepi32_ps(_mm256_sub_epi32(n, one))));
+    _mm256_store_si256(reinterpret_cast<__m256i*>(c.count + k), _mm256_and_si256(_mm256_castps_si256(hit), n));
+  }
+}
+
 CG_AVX2 void splat_row_avx2(const FusionModel& m, int sensor, int v, SensorBuffers& buf) {
   const SplatRow row(m, sensor, v, buf);
   const GridGeometry& g = row.g;
@@ -188,8 +230,7 @@ CG_AVX2 void splat_row_avx2(const FusionModel& m, int sensor, int v, SensorBuffe
   alignas(32) int32_t voxel[8], block[8];
   SplatChunk c;
   for (int u0 = 0; u0 < row.s.width; u0 += SplatChunk::kPixels) {
-    splat_setup(row, u0, c);
-    for (int k = c.pixels; k < ((c.pixels + 7) & ~7); ++k) c.count[k] = 0;  // kPixels is a multiple of 8
+    splat_setup_avx2(row, u0, c);  // kPixels is a multiple of 8
     for (int k = 0; k < c.pixels; k += 8) {
       const __m256i count = load_i(c.count + k);
       int most = 0;

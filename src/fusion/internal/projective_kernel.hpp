@@ -177,6 +177,10 @@ struct SplatRow {
   }
 };
 
+// |r| as x^2 + (y^2 + z^2) under the root, written out so that the AVX2 set-up
+// (splat_setup_avx2) can use the same operations in lanes.
+inline float ray_norm(const Vec3f& r) { return std::sqrt(r.x() * r.x() + (r.y() * r.y() + r.z() * r.z())); }
+
 // The per-pixel set-up of a chunk of a row (ray, band, sample count and spacing: a square
 // root and a division per pixel) over arrays, so that it vectorises. With 14 stereo cameras
 // (2.3 M pixels a cycle) this set-up dominated the splat.
@@ -196,7 +200,7 @@ inline void splat_setup(const SplatRow& row, int u0, SplatChunk& c) {
     const float f = float(u0 + k) - s.cx;
     const Vec3f r = row.row_base + row.du * f;
     const float b = c.band[k];
-    const float len = 2.0f * b * r.norm();
+    const float len = 2.0f * b * ray_norm(r);
     const int n = int(len) + 2;
     c.rx[k] = r.x(), c.ry[k] = r.y(), c.rz[k] = r.z();
     c.t0[k] = depth[k] - b;
