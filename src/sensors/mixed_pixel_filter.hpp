@@ -35,4 +35,10 @@ int64_t filter_mixed_pixels(const SensorConfig& s, const MixedPixelFilterParams&
                             const Image<float>& depth_in, Image<float>& depth_out,
                             Image<uint8_t>* removed = nullptr);
 
+// The same filter reading every neighbour with bounds and range checks (the simple twin;
+// test MixedPixelFilter.MatchesItsReference).
+int64_t filter_mixed_pixels_reference(const SensorConfig& s, const MixedPixelFilterParams& p,
+                                      const Image<float>& depth_in, Image<float>& depth_out,
+                                      Image<uint8_t>* removed = nullptr);
+
 }  // namespace cellguard

@@ -3,6 +3,7 @@
 // them and few real points. Measured shares are printed and recorded in docs/fusion.md.
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <random>
 
 #include "../fusion/synthetic_scene.hpp"
@@ -75,6 +76,45 @@ TEST(MixedPixelFilter, RemovesMostPhantomsOfSilhouettes) {
   EXPECT_GT(total.phantoms, 500);
   EXPECT_GE(removed_share, 0.9);
   EXPECT_LE(lost_share, 0.03);
+}
+
+}  // namespace
+}  // namespace cellguard
+
+namespace cellguard {
+namespace {
+
+// The padded-frame filter against the reference on random depth images with steps, veils,
+// holes, NaN and out-of-range values, at several sizes (1-pixel images included): the same
+// output, mask and count.
+TEST(MixedPixelFilter, MatchesItsReference) {
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<float> base(0.3f, 4.5f), step(-0.6f, 0.6f), unit(0.0f, 1.0f);
+  SensorConfig s = range_sensor({0, 0, 2.0}, {0.5, 0, 0});
+  for (int trial = 0; trial < 30; ++trial) {
+    const int W = trial < 3 ? 1 + trial : 5 + int(unit(rng) * 180), H = trial < 3 ? 1 : 3 + int(unit(rng) * 150);
+    s.width_px = W, s.height_px = H;
+    Image<float> in(W, H), fast(W, H), ref(W, H);
+    Image<uint8_t> fast_mask(W, H), ref_mask(W, H);
+    float z = base(rng);
+    for (int64_t k = 0; k < in.size(); ++k) {
+      const float r = unit(rng);
+      if (r < 0.05f) z = base(rng);              // a depth step
+      in[k] = r < 0.1f ? z + step(rng) : z + 0.002f * step(rng);  // veils and noise
+      if (r > 0.97f) in[k] = 0.0f;
+      if (r > 0.985f) in[k] = std::nanf("");
+      if (r > 0.993f) in[k] = 7.0f;  // beyond max range
+    }
+    const MixedPixelFilterParams p{.max_incidence_deg = 60.0 + trial, .noise_sigmas = 3.0, .min_jump_m = 0.02};
+    const int64_t a = filter_mixed_pixels(s, p, in, fast, &fast_mask);
+    const int64_t b = filter_mixed_pixels_reference(s, p, in, ref, &ref_mask);
+    EXPECT_EQ(a, b) << trial;
+    if (W * H > 100) {
+      EXPECT_GT(b, 0) << trial;
+    }
+    EXPECT_EQ(0, std::memcmp(fast.data(), ref.data(), size_t(in.size()) * 4)) << trial;
+    for (int64_t k = 0; k < in.size(); ++k) ASSERT_EQ(fast_mask[k], ref_mask[k]) << trial << " pixel " << k;
+  }
 }
 
 }  // namespace
