@@ -17,13 +17,17 @@ using cellguard::background::testing::random_grid;
 
 // Random passable space and seeds; one GeodesicGrowth per geometry is reused across trials,
 // as SupportFilter reuses its own every cycle. Returns the voxels grown over all trials.
-int64_t compare_growth(uint32_t seed, int trials, int max_dim, int max_nz) {
+// allow_avx2: false checks the scalar kernel (the AVX2 one takes rows up to 4 words).
+int64_t compare_growth(uint32_t seed, int trials, int max_dim, int max_nz, bool allow_avx2 = true) {
   std::mt19937_64 rng(seed);
   int64_t grown = 0;
   for (int trial = 0; trial < trials; ++trial) {
     std::uniform_int_distribution<int> dim(1, max_dim), dim_z(1, max_nz);
     const GridGeometry g(Vec3d::Zero(), Vec3d(dim(rng), dim(rng), dim_z(rng)) * 0.05, 0.05);
-    internal::GeodesicGrowth growth(g);
+    internal::GeodesicGrowth growth(g, allow_avx2);
+    // The kernel the test means to check is the one that runs.
+    const bool avx2_expected = allow_avx2 && g.nx() <= 256 && __builtin_cpu_supports("avx2");
+    EXPECT_EQ(growth.uses_avx2(), avx2_expected);
     for (int repeat = 0; repeat < 3; ++repeat) {
       const double share = std::uniform_real_distribution<double>(0.2, 0.95)(rng);
       const double seed_share = std::uniform_real_distribution<double>(0.0005, 0.02)(rng);
@@ -56,12 +60,23 @@ TEST(SupportKernels, GeodesicGrowthMatchesReferenceAcrossWords) {
   EXPECT_GT(compare_growth(6, 8, 200, 8), 0);
 }
 
+TEST(SupportKernels, GeodesicGrowthScalarKernelMatchesReference) {
+  EXPECT_GT(compare_growth(15, 60, 24, 12, false), 0);
+  EXPECT_GT(compare_growth(16, 8, 200, 8, false), 0);
+}
+
+TEST(SupportKernels, GeodesicGrowthMatchesReferenceOnLongRows) {
+  // Rows of up to 400 voxels (7 words): past the AVX2 kernel's 4 words, and the scalar
+  // kernel's run-time row length.
+  EXPECT_GT(compare_growth(17, 6, 400, 6), 0);
+}
+
 TEST(SupportKernels, GeodesicGrowthMatchesReferenceOnGridsSplitOverThreads) {
-  // Large enough for the rounds to be split into layer chunks run with TBB.
+  // Large enough for the rounds to be split into layer chunks run with TBB; both kernels.
   std::mt19937_64 rng(7);
-  for (int trial = 0; trial < 3; ++trial) {
-    const GridGeometry g(Vec3d::Zero(), Vec3d(130 + trial * 30, 128, 64 + trial) * 0.05, 0.05);
-    internal::GeodesicGrowth growth(g);
+  for (int trial = 0; trial < 6; ++trial) {
+    const GridGeometry g(Vec3d::Zero(), Vec3d(130 + (trial / 2) * 30, 128, 64 + trial) * 0.05, 0.05);
+    internal::GeodesicGrowth growth(g, trial % 2 == 0);
     BitGrid passable = random_grid(g, 0.6 + 0.1 * trial, rng);
     BitGrid seeds(g);
     // Seeds as SupportFilter's: a floor band and one side face.
@@ -75,7 +90,7 @@ TEST(SupportKernels, GeodesicGrowthMatchesReferenceOnGridsSplitOverThreads) {
     BitGrid fast = passable, ref = passable;
     fast.and_not(seeds);
     ref.and_not(seeds);
-    const int rounds = 40 + 40 * trial;
+    const int rounds = 40 + 40 * (trial / 2);
     EXPECT_EQ(growth.grow(seeds, fast, rounds), internal::grow_geodesic_reference(seeds, ref, rounds));
     EXPECT_EQ(fast, ref) << "trial " << trial;
     EXPECT_LT(fast.count(), passable.count() - seeds.count());

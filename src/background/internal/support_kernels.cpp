@@ -10,6 +10,7 @@
 
 #include "background/dilation.hpp"
 #include "background/internal/bit_rows.hpp"
+#include "background/internal/geodesic_round.hpp"
 
 namespace cellguard::background::internal {
 
@@ -70,201 +71,175 @@ namespace {
 // Rounds over fewer words than this run on the calling thread (the TBB hand-off would cost
 // more than it saves; 5 cm grids of the default cell stay below it, 2 cm grids above).
 constexpr int64_t kParallelWords = 16384;
-// At least this many layers per chunk: each chunk recomputes the y-ORed layers at its two
-// ends.
+// At least this many layers per chunk (each chunk is one TBB task).
 constexpr int kMinChunkLayers = 4;
-}  // namespace
+// Rows up to this many words are one AVX2 register.
+constexpr int kAvx2Words = 4;
 
-GeodesicGrowth::GeodesicGrowth(const GridGeometry& geometry)
-    : geometry_(geometry),
-      nx_(geometry.nx()),
-      ny_(geometry.ny()),
-      nz_(geometry.nz()),
-      words_((geometry.nx() + 63) / 64),
-      frontier_(geometry),
-      next_(geometry),
-      front_rows_(size_t(ny_) * size_t(nz_), 0),
-      next_rows_(front_rows_.size(), 0),
-      rem_rows_(front_rows_.size(), 0),
-      front_layers_(size_t(nz_), 0),
-      next_layers_(size_t(nz_), 0),
-      rem_layers_(size_t(nz_), 0) {
-  for (Chunk& c : chunks_) {
-    c.ybuf.assign(size_t(3) * size_t(ny_) * size_t(words_), 0ull);
-    c.yflag.assign(size_t(3) * size_t(ny_), 0);
-    c.u.assign(size_t(words_), 0ull);
-  }
+bool cpu_has_avx2() {
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
 }
 
-void GeodesicGrowth::init_flags(const BitGrid& remaining) {
-  const int W = words_;
-  for (int z = 0; z < nz_; ++z) {
-    uint8_t front_any = 0, rem_any = 0;
-    for (int y = 0; y < ny_; ++y) {
-      const size_t r = size_t(z) * ny_ + y;
-      front_rows_[r] = row_any(frontier_.row(y, z), W);
-      rem_rows_[r] = row_any(remaining.row(y, z), W);
-      next_rows_[r] = 0;
-      front_any |= front_rows_[r];
-      rem_any |= rem_rows_[r];
-    }
-    front_layers_[size_t(z)] = front_any;
-    rem_layers_[size_t(z)] = rem_any;
-    next_layers_[size_t(z)] = 0;
-  }
-}
-
-namespace {
-// Row length in words: a compile-time constant for the common short rows (up to 256 voxels),
-// so that the per-row loops unroll; kW = 0 reads it from the grid.
+// next = cube(frontier rows around, 1) ∧ rem; rem ∖= next, a word at a time: the 3 x 3
+// frontier rows are ORed into u one word ahead, so that the dilation along x sees the
+// neighbouring words. kW: the row length in words as a compile-time constant (the loops
+// unroll), 0 to read it from words.
 template <int kW>
-struct Words {
-  int n;
-  int operator()() const { return kW > 0 ? kW : n; }
+struct ScalarRow {
+  int words;
+  uint64_t column(const uint64_t* f, ptrdiff_t row_step, ptrdiff_t layer_step, int w) const {
+    uint64_t u = 0;
+    for (ptrdiff_t dz = -layer_step; dz <= layer_step; dz += layer_step)
+      u |= f[dz - row_step + w] | f[dz + w] | f[dz + row_step + w];
+    return u;
+  }
+  unsigned operator()(const uint64_t* f, ptrdiff_t row_step, ptrdiff_t layer_step, uint64_t* rem,
+                      uint64_t* next) const {
+    const int W = kW > 0 ? kW : words;
+    uint64_t prev = 0, cur = column(f, row_step, layer_step, 0), next_any = 0, rem_any = 0;
+    for (int w = 0; w < W; ++w) {
+      const uint64_t after = w + 1 < W ? column(f, row_step, layer_step, w + 1) : 0;
+      const uint64_t x = cur | (cur << 1) | (cur >> 1) | (prev >> 63) | (after << 63);
+      const uint64_t grown = x & rem[w];  // padding bits of rem are zero
+      rem[w] &= ~grown;
+      next[w] = grown;
+      next_any |= grown;
+      rem_any |= rem[w];
+      prev = cur;
+      cur = after;
+    }
+    return unsigned(next_any != 0) | (unsigned(rem_any != 0) << 1);
+  }
 };
 }  // namespace
 
-// Ring slot (z + 3) % 3 of chunk c = frontier layer z ORed over y-1..y+1, with row flags;
-// only the rows an output row of [z0, z1) with something remaining needs.
-template <int kW>
-void GeodesicGrowth::y_layer(int z, int z0, int z1, Chunk& c) const {
-  const int slot = (z + 3) % 3;
-  if (z < 0 || z >= nz_ || !front_layers_[size_t(z)]) {
-    c.ylayer[size_t(slot)] = 0;
+GeodesicGrowth::GeodesicGrowth(const GridGeometry& geometry, bool allow_avx2)
+    : nx_(geometry.nx()),
+      ny_(geometry.ny()),
+      nz_(geometry.nz()),
+      words_((geometry.nx() + 63) / 64),
+      avx2_(allow_avx2 && words_ <= kAvx2Words && cpu_has_avx2()),
+      geometry_(geometry) {
+  stride_ = avx2_ ? kAvx2Words : words_;
+  const size_t padded_rows = (size_t(ny_) + 2) * (size_t(nz_) + 2);
+  front_.assign(padded_rows * size_t(stride_), 0ull);
+  next_.assign(front_.size(), 0ull);
+  if (stride_ != words_) rem_.assign(size_t(ny_) * size_t(nz_) * size_t(stride_), 0ull);
+  front_rows_.assign(padded_rows, 0);
+  next_rows_.assign(padded_rows, 0);
+  rem_rows_.assign(padded_rows, 0);
+  front_layers_.assign(size_t(nz_) + 2, 0);
+  next_layers_.assign(front_layers_.size(), 0);
+  rem_layers_.assign(front_layers_.size(), 0);
+}
+
+// Copies the seeds into the padded frontier and (with another stride) remaining into rem_,
+// sets the flags, and clears what the last call left in the next buffer. Words past a row's
+// end (stride_ > words_) stay zero: remaining has none there, so nothing grows into them.
+void GeodesicGrowth::load(const BitGrid& seeds, BitGrid& remaining) {
+  const int W = words_, S = stride_;
+  rem_rows_words_ = rem_.empty() ? remaining.row(0, 0) : rem_.data();
+  for (int z = 0; z < nz_; ++z) {
+    uint8_t front_any = 0, rem_any = 0;
+    for (int y = 0; y < ny_; ++y) {
+      const size_t p = padded_row(y, z);
+      const uint64_t* s = seeds.row(y, z);
+      const uint64_t* r = remaining.row(y, z);
+      uint64_t* f = &front_[p * S];
+      uint64_t* n = &next_[p * S];
+      uint64_t* rm = rem_rows_words_ + (size_t(z) * ny_ + y) * S;
+      for (int w = 0; w < W; ++w) {
+        f[w] = s[w];
+        n[w] = 0;
+        rm[w] = r[w];
+      }
+      front_rows_[p] = row_any(s, W);
+      rem_rows_[p] = row_any(r, W);
+      next_rows_[p] = 0;
+      front_any |= front_rows_[p];
+      rem_any |= rem_rows_[p];
+    }
+    front_layers_[size_t(z) + 1] = front_any;
+    rem_layers_[size_t(z) + 1] = rem_any;
+    next_layers_[size_t(z) + 1] = 0;
+  }
+}
+
+void GeodesicGrowth::store(BitGrid& remaining) const {
+  if (rem_.empty()) return;  // grown in place
+  for (int z = 0; z < nz_; ++z)
+    for (int y = 0; y < ny_; ++y)
+      std::copy_n(&rem_[(size_t(z) * ny_ + y) * stride_], words_, remaining.row(y, z));
+}
+
+geodesic::Round GeodesicGrowth::round_view() {
+  geodesic::Round r;
+  r.ny = ny_;
+  r.stride = stride_;
+  r.front = front_.data();
+  r.next = next_.data();
+  r.rem = rem_rows_words_;
+  r.front_rows = front_rows_.data();
+  r.next_rows = next_rows_.data();
+  r.rem_rows = rem_rows_.data();
+  r.front_layers = front_layers_.data();
+  r.next_layers = next_layers_.data();
+  r.rem_layers = rem_layers_.data();
+  return r;
+}
+
+void GeodesicGrowth::run_layers(int z0, int z1) {
+  const geodesic::Round r = round_view();
+  if (avx2_) {
+    geodesic::round_layers_avx2(r, z0, z1);
     return;
   }
-  const int W = Words<kW>{words_}();
-  const uint8_t* f = &front_rows_[size_t(z) * ny_];
-  const int za = std::max(z - 1, z0), zb = std::min(z + 1, z1 - 1);
-  for (int y = 0; y < ny_; ++y) {
-    const bool fm = y > 0 && f[y - 1], f0 = f[y], fp = y + 1 < ny_ && f[y + 1];
-    uint8_t& flag = c.yflag[size_t(slot) * ny_ + y];
-    bool needed = false;
-    for (int zz = za; zz <= zb; ++zz) needed |= rem_rows_[size_t(zz) * ny_ + y] != 0;
-    flag = needed && (fm || f0 || fp);
-    if (!flag) continue;
-    uint64_t* d = &c.ybuf[(size_t(slot) * ny_ + y) * W];
-    const uint64_t* sm = fm ? frontier_.row(y - 1, z) : nullptr;
-    const uint64_t* s0 = f0 ? frontier_.row(y, z) : nullptr;
-    const uint64_t* sp = fp ? frontier_.row(y + 1, z) : nullptr;
-    for (int w = 0; w < W; ++w) d[w] = (sm ? sm[w] : 0) | (s0 ? s0[w] : 0) | (sp ? sp[w] : 0);
-  }
-  c.ylayer[size_t(slot)] = 1;
-}
-
-void GeodesicGrowth::clear_next_layer(int z) {
-  if (!next_layers_[size_t(z)]) return;
-  for (int y = 0; y < ny_; ++y) {
-    uint8_t& flag = next_rows_[size_t(z) * ny_ + y];
-    if (!flag) continue;
-    std::fill_n(next_.row(y, z), words_, 0ull);
-    flag = 0;
-  }
-  next_layers_[size_t(z)] = 0;
-}
-
-template <int kW>
-void GeodesicGrowth::round_layers(int z0, int z1, BitGrid& remaining, Chunk& c) {
-  const int W = Words<kW>{words_}();
-  y_layer<kW>(z0 - 1, z0, z1, c);
-  y_layer<kW>(z0, z0, z1, c);
-  for (int z = z0; z < z1; ++z) {
-    y_layer<kW>(z + 1, z0, z1, c);
-    const int s[3] = {(z + 2) % 3, z % 3, (z + 1) % 3};  // layers z-1, z, z+1
-    const bool l[3] = {c.ylayer[size_t(s[0])] != 0, c.ylayer[size_t(s[1])] != 0, c.ylayer[size_t(s[2])] != 0};
-    if (!rem_layers_[size_t(z)] || !(l[0] || l[1] || l[2])) {
-      clear_next_layer(z);
-      continue;
-    }
-    uint8_t layer_next = 0, layer_rem = 0;
-    for (int y = 0; y < ny_; ++y) {
-      const size_t r = size_t(z) * ny_ + y;
-      const uint64_t* src[3];
-      bool any = false;
-      for (int i = 0; i < 3; ++i) {
-        const bool on = l[i] && c.yflag[size_t(s[i]) * ny_ + y];
-        src[i] = on ? &c.ybuf[(size_t(s[i]) * ny_ + y) * W] : nullptr;
-        any |= on;
-      }
-      uint64_t* n = next_.row(y, z);
-      if (!rem_rows_[r] || !any) {
-        if (next_rows_[r]) {
-          std::fill_n(n, W, 0ull);
-          next_rows_[r] = 0;
-        }
-        layer_rem |= rem_rows_[r];
-        continue;
-      }
-      uint64_t* u = c.u.data();
-      for (int w = 0; w < W; ++w) u[w] = (src[0] ? src[0][w] : 0) | (src[1] ? src[1][w] : 0) | (src[2] ? src[2][w] : 0);
-      uint64_t* rem = remaining.row(y, z);
-      uint64_t next_any = 0, rem_any = 0;
-      for (int w = 0; w < W; ++w) {
-        uint64_t x = u[w] | (u[w] << 1) | (u[w] >> 1);
-        if (w > 0) x |= u[w - 1] >> 63;
-        if (w + 1 < W) x |= u[w + 1] << 63;
-        const uint64_t grown = x & rem[w];  // padding bits of rem are zero
-        rem[w] &= ~grown;
-        n[w] = grown;
-        next_any |= grown;
-        rem_any |= rem[w];
-      }
-      next_rows_[r] = next_any != 0;
-      rem_rows_[r] = rem_any != 0;
-      layer_next |= next_rows_[r];
-      layer_rem |= rem_rows_[r];
-    }
-    next_layers_[size_t(z)] = layer_next;
-    rem_layers_[size_t(z)] = layer_rem;
-  }
-}
-
-void GeodesicGrowth::run_layers(int z0, int z1, BitGrid& remaining, Chunk& c) {
   switch (words_) {
-    case 1: round_layers<1>(z0, z1, remaining, c); break;
-    case 2: round_layers<2>(z0, z1, remaining, c); break;
-    case 3: round_layers<3>(z0, z1, remaining, c); break;
-    case 4: round_layers<4>(z0, z1, remaining, c); break;
-    default: round_layers<0>(z0, z1, remaining, c); break;
+    case 1: geodesic::round_layers(r, z0, z1, ScalarRow<1>{1}); break;
+    case 2: geodesic::round_layers(r, z0, z1, ScalarRow<2>{2}); break;
+    case 3: geodesic::round_layers(r, z0, z1, ScalarRow<3>{3}); break;
+    case 4: geodesic::round_layers(r, z0, z1, ScalarRow<4>{4}); break;
+    default: geodesic::round_layers(r, z0, z1, ScalarRow<0>{words_}); break;
   }
 }
 
 int GeodesicGrowth::grow(const BitGrid& seeds, BitGrid& remaining, int max_rounds) {
   assert(seeds.geometry() == geometry_ && remaining.geometry() == geometry_ && !seeds.intersects(remaining));
-  frontier_.copy_from(seeds);
-  next_.clear();
-  init_flags(remaining);
+  load(seeds, remaining);
   int rounds = 0;
   while (rounds < max_rounds) {
     int zlo = 0, zhi = nz_ - 1;
-    while (zlo < nz_ && !front_layers_[size_t(zlo)]) ++zlo;
+    while (zlo < nz_ && !front_layers_[size_t(zlo) + 1]) ++zlo;
     if (zlo == nz_) break;  // the frontier is empty
-    while (!front_layers_[size_t(zhi)]) --zhi;
+    while (!front_layers_[size_t(zhi) + 1]) --zhi;
     ++rounds;
     // The layers that can grow: one beyond the frontier's on each side. Stale rows of the
     // next buffer elsewhere (the frontier two rounds back) are cleared.
     const int a = std::max(0, zlo - 1), b = std::min(nz_, zhi + 2);
-    for (int z = 0; z < a; ++z) clear_next_layer(z);
-    for (int z = b; z < nz_; ++z) clear_next_layer(z);
+    const geodesic::Round clear = round_view();
+    for (int z = 0; z < a; ++z) geodesic::clear_next_layer(clear, z);
+    for (int z = b; z < nz_; ++z) geodesic::clear_next_layer(clear, z);
     const int layers = b - a;
     const int chunks = int64_t(layers) * ny_ * words_ >= kParallelWords
                            ? std::clamp(layers / kMinChunkLayers, 1, kMaxChunks)
                            : 1;
     if (chunks == 1) {
-      run_layers(a, b, remaining, chunks_[0]);
+      run_layers(a, b);
     } else {
       tbb::parallel_for(
           tbb::blocked_range<int>(0, chunks, 1),
           [&](const tbb::blocked_range<int>& range) {
             for (int c = range.begin(); c != range.end(); ++c)
-              run_layers(a + layers * c / chunks, a + layers * (c + 1) / chunks, remaining, chunks_[size_t(c)]);
+              run_layers(a + layers * c / chunks, a + layers * (c + 1) / chunks);
           },
           tbb::simple_partitioner());
     }
-    std::swap(frontier_, next_);
+    std::swap(front_, next_);
     std::swap(front_rows_, next_rows_);
     std::swap(front_layers_, next_layers_);
   }
+  store(remaining);
   return rounds;
 }
 

@@ -2,7 +2,6 @@
 // Fast kernels of the grounded-person filter (SupportFilter, support.cpp), each with a simple
 // reference twin that tests/background/support_kernels_test.cpp compares it with. Not part
 // of the module's API.
-#include <array>
 #include <cstdint>
 #include <span>
 #include <utility>
@@ -11,6 +10,10 @@
 #include "core/bit_grid.hpp"
 
 namespace cellguard::background::internal {
+
+namespace geodesic {
+struct Round;  // geodesic_round.hpp
+}
 
 // 2-D reach disc on bit rows. A foot map of ny rows of W words each (bit x of row y: column
 // (x, y) holds a possible foot); out[y] = OR over the disc rows (dy, half) of foot[y - dy]
@@ -66,7 +69,8 @@ class GeodesicGrowth {
   size_t padded_row(int y, int z) const { return (size_t(z) + 1) * (size_t(ny_) + 2) + size_t(y) + 1; }
   void load(const BitGrid& seeds, BitGrid& remaining);
   void store(BitGrid& remaining) const;
-  void run_layers(int z0, int z1, BitGrid& remaining);
+  geodesic::Round round_view();  // this round's buffers (swapped after every round)
+  void run_layers(int z0, int z1);
 
   int nx_ = 0, ny_ = 0, nz_ = 0, words_ = 0;
   int stride_ = 0;            // words per row of the copies below: 4 with AVX2, else words_
