@@ -149,7 +149,9 @@ void for_box_corners(const GridGeometry& g, const Box& b, F&& f) {
   }
 }
 
-Stage make_stage(const RobotModel& model, const RobotData& d, int link) {
+// with_samples: also the stage's sample count n (from the farthest point), which only the
+// reference sweep uses; the fast sweep counts each point's own steps and skips the scan.
+Stage make_stage(const RobotModel& model, const RobotData& d, int link, bool with_samples = true) {
   Stage s;
   const Link& l = model.links()[size_t(link)];
   s.step_m = kStepFraction * model.model_cell_m();
@@ -164,6 +166,7 @@ Stage make_stage(const RobotModel& model, const RobotData& d, int link) {
   s.d0 = iv.lo - v;
   s.width = iv.hi - iv.lo;
   if (!s.prismatic && s.width >= 2 * M_PI) s.d0 = -M_PI, s.width = 2 * M_PI;
+  if (!with_samples) return s;
   // Largest lever arm among the stage's points: exact for link and tool clouds, the
   // corners of the accumulator's box for the swept children (distance to an axis is
   // convex, so a box's farthest point is a corner).
@@ -231,11 +234,12 @@ constexpr int kMaxColumn = 2048;  // grid layers for the per-column sweep
 
 void sweep_link(const RobotModel& model, RobotData& d, int link, int dst_slot) {
   using namespace robot_internal;
-  const Stage st = make_stage(model, d, link);
+  const Stage st = make_stage(model, d, link, false);
   SweepMotion m;
   m.prismatic = st.prismatic, m.u = st.u, m.a = st.a, m.d0 = st.d0, m.width = st.width;
   const GridGeometry& g = d.model_geometry;
-  const double c = g.voxel_size_m();
+  const double c = g.voxel_size_m(), inv_c = 1.0 / c;  // arc_frame's scale, computed once
+  const Vec3d origin_m = g.origin_m();
   const Pose3d& T = d.T_world_link[size_t(link)];
   // The step of the reference (a quarter cell), the same error budget: every input point
   // stands for a ball of radius c sqrt(3)/2, every path point is within c/8 of a sample,
@@ -286,11 +290,11 @@ void sweep_link(const RobotModel& model, RobotData& d, int link, int dst_slot) {
     else sample_arc(m, f, cos_d0, sin_d0, cs, ss, m.d0, n ? m.width / n : 0.0, n, mk);
   };
   const VoxelModel& vm = model.links()[size_t(link)].voxels;
-  for (int i = 0; i < vm.shell_count; ++i) sweep_full(arc_frame(m, g, T * vm.points_m[size_t(i)].cast<double>()));
+  for (int i = 0; i < vm.shell_count; ++i) sweep_full(arc_frame(m, origin_m, inv_c, T * vm.points_m[size_t(i)].cast<double>()));
   for (size_t t = 0; t < model.tools().size(); ++t)
     if (d.tool_attached[t] && model.tools()[t].link == link) {
       const VoxelModel& tv = model.tools()[t].voxels;
-      for (int i = 0; i < tv.shell_count; ++i) sweep_full(arc_frame(m, g, T * tv.points_m[size_t(i)].cast<double>()));
+      for (int i = 0; i < tv.shell_count; ++i) sweep_full(arc_frame(m, origin_m, inv_c, T * tv.points_m[size_t(i)].cast<double>()));
     }
   const int src = d.slot_of_link[size_t(link)];
   if (link != 0 && src >= 0) {
@@ -339,6 +343,7 @@ void sweep_link(const RobotModel& model, RobotData& d, int link, int dst_slot) {
     std::array<int, kChunk> levels_of;
     std::array<ShortcutMasks, kChunk> masks;
     std::array<int, kChunk> short_list, full_list;
+    std::array<SampleMarker::TwoSamples, kChunk> two;
     int count = 0;
     const uint64_t stage = stamp;
     auto flush = [&] {
@@ -353,7 +358,7 @@ void sweep_link(const RobotModel& model, RobotData& d, int link, int dst_slot) {
             continue;
           }
           const Vec3d p = o + c * Vec3d(double(v.x()), double(v.y()), double(v.z()));
-          const ArcFrame f = arc_frame(m, g, p);
+          const ArcFrame f = arc_frame(m, origin_m, inv_c, p);
           const double ratio = (m.width * f.r_m) / m.step_m;
           const int j = std::min(ratio > 1.0 ? shortcut_level(ratio) : 0, kLadder);
           ShortcutMasks k{};
@@ -370,7 +375,7 @@ void sweep_link(const RobotModel& model, RobotData& d, int link, int dst_slot) {
         for (int i = 0; i < count; ++i) {
           const Vec3i& v = cells[size_t(i)];
           const Vec3d p = o + c * Vec3d(double(v.x()), double(v.y()), double(v.z()));
-          frames[size_t(i)] = arc_frame(m, g, p);
+          frames[size_t(i)] = arc_frame(m, origin_m, inv_c, p);
           w_cells[size_t(i)] = (p - m.a) / c;
           // Smallest j with delta_j * r <= step: one step covers the shortcut's sub-range.
           const double ratio = (m.prismatic ? m.width : m.width * frames[size_t(i)].r_m) / m.step_m;
@@ -395,14 +400,18 @@ void sweep_link(const RobotModel& model, RobotData& d, int link, int dst_slot) {
         n_short += is_short, n_full += !is_short;
       }
       shortcuts += n_short;
+      // Revolute shortcut cells: their two samples are marked as one list (mark_two_list).
+      int n_two = 0;
       for (int t = 0; t < n_short; ++t) {
         const int i = short_list[size_t(t)] & 0xffff;
         const bool back = short_list[size_t(t)] >> 16;
         const Level& l = level(levels_of[size_t(i)]);
+        const float* lc = back ? l.bwd_c.data() : l.fwd_c.data();
+        const float* ls = back ? l.bwd_s.data() : l.fwd_s.data();
         if (by_column) {
           const Vec3i& v = cells[size_t(i)];
-          const ArcFrame f = arc_frame(m, g, o + c * Vec3d(double(v.x()), double(v.y()), double(v.z())));
-          mk.mark_two(f, back ? l.bwd_c.data() : l.fwd_c.data(), back ? l.bwd_s.data() : l.fwd_s.data());
+          frames[size_t(i)] = arc_frame(m, origin_m, inv_c, o + c * Vec3d(double(v.x()), double(v.y()), double(v.z())));
+          two[size_t(n_two++)] = {&frames[size_t(i)], lc, ls};
           continue;
         }
         const ArcFrame& f = frames[size_t(i)];
@@ -414,8 +423,9 @@ void sweep_link(const RobotModel& model, RobotData& d, int link, int dst_slot) {
             sample_arc(m, f, l.cos_back, l.sin_back, l.cos_delta, l.sin_delta, m.d0 + m.width - delta, delta, 1, mk);
           continue;
         }
-        mk.mark_two(f, back ? l.bwd_c.data() : l.fwd_c.data(), back ? l.bwd_s.data() : l.fwd_s.data());
+        two[size_t(n_two++)] = {&f, lc, ls};
       }
+      mk.mark_two_list(two.data(), n_two);
       for (int t = 0; t < n_full; ++t) {
         const int i = full_list[size_t(t)];
         if (by_column) {
@@ -461,7 +471,7 @@ void sweep_link(const RobotModel& model, RobotData& d, int link, int dst_slot) {
               zs[size_t(k)] = lz[size_t(i)];
               k += int((lw[size_t(i)] >> (x & 63)) & 1u);
             }
-            const ArcFrame f = arc_frame(m, g, o + c * Vec3d(double(x), double(y), double(zs[0])));
+            const ArcFrame f = arc_frame(m, origin_m, inv_c, o + c * Vec3d(double(x), double(y), double(zs[0])));
             const int n = arc_steps(m, f, m.width);
             double cs, ss;
             ArcAngles a;
@@ -516,30 +526,17 @@ void swept_zone_with(const RobotModel& model, std::span<const double> q, std::sp
   sweep(model, data, 0, root);
   // Coarsen to fused voxels, fill enclosed cavities (the sweeps carry only shells), and
   // copy into the workcell grid.
+  // (coarse is zero outside the box the previous zone wrote: clear only that box.)
   BitGrid& coarse = data.coarse;
-  coarse.clear();
+  robot_internal::clear_box(coarse, data.coarse_box);
+  data.coarse_box = robot_internal::empty_box();
   Box cb = robot_internal::coarsen_or(data.slots[size_t(root)], data.slot_box[size_t(root)], coarse);
   out.clear();
   if (robot_internal::is_empty(cb)) return;
   cb = robot_internal::expand(cb, 1, coarse.geometry());
+  data.coarse_box = cb;  // coarsen_or and the fill write inside cb only
   robot_internal::fill_cavities(coarse, cb, data.outside);
-  const Vec3i off = data.coarse_offset;
-  const GridGeometry& og = out.geometry();
-  for (int z = cb[2]; z <= cb[5]; ++z) {
-    if (!(unsigned(z + off.z()) < unsigned(og.nz()))) continue;
-    for (int y = cb[1]; y <= cb[4]; ++y) {
-      if (!(unsigned(y + off.y()) < unsigned(og.ny()))) continue;
-      const uint64_t* r = coarse.row(y, z);
-      for (int w = cb[0] >> 6; w <= cb[3] >> 6; ++w) {
-        uint64_t bits = r[w];
-        while (bits) {
-          const int x = w * 64 + std::countr_zero(bits) + off.x();
-          bits &= bits - 1;
-          if (unsigned(x) < unsigned(og.nx())) out.set(x, y + off.y(), z + off.z());
-        }
-      }
-    }
-  }
+  robot_internal::or_shifted(coarse, cb, data.coarse_offset, out);
 }
 
 }  // namespace

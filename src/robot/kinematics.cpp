@@ -25,6 +25,7 @@ void size_sweep_grids(const RobotModel& model, RobotData& d) {
   d.hits = BitGrid(d.model_geometry);
   d.tmp = BitGrid(d.model_geometry);
   d.coarse = BitGrid(d.coarse_geometry);
+  d.coarse_box = {0, 0, 0, -1, -1, -1};
   d.outside = BitGrid(d.coarse_geometry);
 }
 

@@ -38,6 +38,7 @@ struct RobotData {
   BitGrid hits;                               // model res: cells holding a sample
   BitGrid tmp;                                // model res: dilation scratch
   BitGrid coarse;                             // fused res: zone before the cavity fill
+  std::array<int, 6> coarse_box{0, 0, 0, -1, -1, -1};  // coarse's dirty voxels (zero outside)
   BitGrid outside;                            // fused res: flood-fill scratch
   std::vector<Eigen::Matrix<float, 3, 4>> sample_T;  // reference sweep, per sample: world -> model cells
   std::vector<std::array<double, 2>> arc_step;       // fast sweep, per step count n: cos, sin of width / n

@@ -160,6 +160,96 @@ TEST(ArcSweep, AngleTableKernelsMatchRecurrenceKernels) {
   EXPECT_GT(outside, 0);  // the edge path ran
 }
 
+// mark_two_list (a chunk's shortcut cells, the marker's state in registers) sets exactly
+// the cells of mark_two called on each entry in turn, with the same box and counts; some
+// points lie far out, so that samples leave the grid.
+TEST(ArcSweep, MarkTwoListMatchesMarkTwo) {
+  std::mt19937 rng(37);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const GridGeometry g = test_geometry();
+  int64_t cells = 0, outside = 0;
+  for (int trial = 0; trial < 100; ++trial) {
+    SweepMotion m = random_motion(rng, false);
+    m.step_m = 0.25 * kCell;
+    const int count = int(rng() % 129);
+    std::vector<ArcFrame> frames;
+    std::vector<std::array<float, 4>> tc(static_cast<size_t>(count)), ts(static_cast<size_t>(count));
+    for (int i = 0; i < count; ++i) {
+      frames.push_back(arc_frame(m, g, (i % 7 == 0 ? 1.6 : 0.8) * Vec3d(u(rng), u(rng), u(rng))));
+      const double lo = m.d0 + m.width * 0.5 * (u(rng) + 1), delta = 0.05 * (u(rng) + 1.1);
+      fill_arc_angles(std::cos(lo), std::sin(lo), std::cos(delta), std::sin(delta), 1, tc[size_t(i)].data(),
+                      ts[size_t(i)].data());
+    }
+    std::vector<SampleMarker::TwoSamples> list;
+    for (int i = 0; i < count; ++i) list.push_back({&frames[size_t(i)], tc[size_t(i)].data(), ts[size_t(i)].data()});
+    BitGrid gl(g), gs(g);
+    SampleMarker ml(gl), ms(gs);
+    if (trial % 2) ml.mark(40.5, 41.5, 42.5), ms.mark(40.5, 41.5, 42.5);  // earlier marks
+    ml.mark_two_list(list.data(), count);
+    for (int i = 0; i < count; ++i) ms.mark_two(frames[size_t(i)], tc[size_t(i)].data(), ts[size_t(i)].data());
+    EXPECT_TRUE(gl == gs) << trial;
+    EXPECT_EQ(ml.box(), ms.box()) << trial;
+    EXPECT_EQ(ml.samples(), ms.samples()) << trial;
+    EXPECT_EQ(ml.outside(), ms.outside()) << trial;
+    cells += gs.count(), outside += ms.outside();
+  }
+  EXPECT_GT(cells, 5000);
+  EXPECT_GT(outside, 0);  // the outside path ran
+}
+
+// The 8-lane AVX2 paths of the table kernels (whole circle inside the grid) set exactly
+// the cells of the 4-lane paths, with the same box and counts: per cell (3D) and through
+// the plane, odd and even group counts, earlier marks in the state. Skipped without AVX2.
+TEST(ArcSweep, Avx2TableKernelsMatchFourLaneKernels) {
+  BitGrid probe(test_geometry());
+  if (!SampleMarker(probe).avx2()) GTEST_SKIP() << "no AVX2 on this CPU";
+  std::mt19937 rng(29);
+  std::uniform_real_distribution<double> u(-1, 1);
+  const GridGeometry g = test_geometry();
+  const int64_t plane_words = int64_t(probe.words_per_row()) * g.ny();
+  std::vector<uint64_t> plane8(size_t(plane_words), 0), plane4(size_t(plane_words), 0);
+  int64_t cells = 0;
+  std::vector<float> tc, ts;
+  for (int trial = 0; trial < 400; ++trial) {
+    SweepMotion m = random_motion(rng, false);
+    m.step_m = (0.25 + 0.5 * (u(rng) + 1)) * kCell;  // short tables too (odd and even group counts)
+    const bool plane = trial % 3 == 0;
+    if (plane) m.u = Vec3d(0.0, 0.0, trial % 2 ? 1.0 : -1.0);
+    const Vec3d p = 0.5 * Vec3d(u(rng), u(rng), u(rng));
+    const ArcFrame f = arc_frame(m, g, p);
+    const int n = arc_steps(m, f, m.width);
+    const double step = n ? m.width / n : 0.0;
+    tc.assign(size_t(arc_angles_size(n)), 0.f), ts.assign(tc.size(), 0.f);
+    fill_arc_angles(std::cos(m.d0), std::sin(m.d0), std::cos(step), std::sin(step), n, tc.data(), ts.data());
+    const ArcAngles a{tc.data(), ts.data(), n};
+    BitGrid g8(g), g4(g);
+    SampleMarker m8(g8), m4(g4);
+    m4.set_avx2(false);
+    ASSERT_TRUE(m8.avx2());
+    ASSERT_FALSE(m4.avx2());
+    if (trial % 2) m8.mark(40.5, 41.5, 42.5), m4.mark(40.5, 41.5, 42.5);  // earlier marks
+    if (plane) {
+      const int zs[2] = {10 + int(rng() % 20), 45 + int(rng() % 20)};
+      SampleMarker::PlaneBox b8 = SampleMarker::empty_plane_box(), b4 = b8;
+      m8.mark_plane(f, a, 2, plane8.data(), b8);
+      m4.mark_plane(f, a, 2, plane4.data(), b4);
+      EXPECT_EQ(b8, b4) << trial;
+      EXPECT_TRUE(plane8 == plane4) << trial;
+      m8.flush_plane(plane8.data(), b8, zs, 2);
+      m4.flush_plane(plane4.data(), b4, zs, 2);
+    } else {
+      m8.mark_rotation(f, a);
+      m4.mark_rotation(f, a);
+    }
+    EXPECT_TRUE(g8 == g4) << trial;
+    EXPECT_EQ(m8.box(), m4.box()) << trial;
+    EXPECT_EQ(m8.samples(), m4.samples()) << trial;
+    EXPECT_EQ(m8.outside(), m4.outside()) << trial;
+    cells += g4.count();
+  }
+  EXPECT_GT(cells, 5000);
+}
+
 // The plane route of the column kernel (each column's xy cells set once in a plane, the
 // plane ORed into every listed layer, columns with the same list sharing one flush) sets
 // exactly the cells of the table column kernel run on each column, with the same box and

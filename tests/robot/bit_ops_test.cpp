@@ -44,6 +44,31 @@ TEST(BitOps, Dilate26MatchesReference) {
   }
 }
 
+// The zone's copy into the workcell grid: word-parallel shifted ORs set exactly the bits
+// of the per-bit copy, for offsets of every sign and word phase (bits leaving the
+// destination on any side are dropped, the destination's padding stays zero).
+TEST(BitOps, OrShiftedMatchesPerBit) {
+  std::mt19937 rng(9);
+  int64_t set = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const GridGeometry sg(Vec3d::Zero(), Vec3d(70 + trial * 3, 25, 18) * 0.1, 0.1);
+    const GridGeometry dg(Vec3d::Zero(), Vec3d(90 + trial % 7 * 11, 30, 20) * 0.1, 0.1);
+    const BitGrid src = random_blobs(sg, rng, 8, 1.5 + trial % 3);
+    BitGrid fast(dg), ref(dg);
+    if (trial % 2) {  // the destination holds other cells already
+      fast = random_blobs(dg, rng, 3, 2.0);
+      ref = fast;
+    }
+    const Vec3i off(int(rng() % 200) - 100, int(rng() % 20) - 10, int(rng() % 14) - 7);
+    const Box b = trial % 3 ? box_of(src) : Box{0, 0, 0, sg.nx() - 1, sg.ny() - 1, sg.nz() - 1};
+    or_shifted(src, b, off, fast);
+    reference_or_shifted(src, b, off, ref);
+    EXPECT_TRUE(fast == ref) << trial << " off " << off.transpose();
+    set += ref.count();
+  }
+  EXPECT_GT(set, 1000);
+}
+
 TEST(BitOps, CoarsenMatchesReference) {
   std::mt19937 rng(8);
   for (int trial = 0; trial < 20; ++trial) {

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "robot/internal/arc_sweep_avx2.hpp"
+
 #include <immintrin.h>
 
 namespace cellguard::robot_internal {
@@ -9,7 +11,9 @@ namespace cellguard::robot_internal {
 SampleMarker::SampleMarker(BitGrid& grid)
     : words_(grid.words()), wpr_(grid.words_per_row()), ny_i_(grid.geometry().ny()),
       nx_(grid.geometry().nx()), ny_(grid.geometry().ny()), nz_(grid.geometry().nz()),
-      bytes_ok_(grid.word_count() < (int64_t(1) << 28)) {}
+      bytes_ok_(grid.word_count() < (int64_t(1) << 28)), avx2_(cpu_has_avx2()) {}
+
+void SampleMarker::set_avx2(bool on) { avx2_ = on && cpu_has_avx2(); }
 
 void sample_arc(const SweepMotion& m, const ArcFrame& f, double cos_lo, double sin_lo, double cos_step,
                 double sin_step, double lo, double step, int n, SampleMarker& out) {
@@ -136,6 +140,40 @@ void SampleMarker::mark_rotation_column(const ArcFrame& f, double cos_lo, double
   state_.last_word = -1;
 }
 
+void SampleMarker::mark_two_list(const TwoSamples* list, int count) {
+  const v4f dims = {float(nx_), float(ny_), float(nz_), 1.f};
+  const v4f zero = {0.f, 0.f, 0.f, 0.f};
+  v4i lo = {state_.lo[0], state_.lo[1], state_.lo[2], 0}, hi = {state_.hi[0], state_.hi[1], state_.hi[2], 0};
+  int64_t outside = 0;
+  uint64_t* const words = words_;
+  const int64_t wpr = wpr_, ny = ny_i_;
+  for (int i = 0; i < count; ++i) {
+    const ArcFrame& f = *list[i].f;
+    const float* c = list[i].c;
+    const float* s = list[i].s;
+    // mark_two's lane operations.
+    const v4f F0 = {float(f.F0.x()), float(f.F0.y()), float(f.F0.z()), 0.f};
+    const v4f E1 = {float(f.E1.x()), float(f.E1.y()), float(f.E1.z()), 0.f};
+    const v4f E2 = {float(f.E2.x()), float(f.E2.y()), float(f.E2.z()), 0.f};
+    for (int k = 0; k < 2; ++k) {
+      const v4f p = F0 + c[k] * E1 + s[k] * E2;
+      const v4i in = (p >= zero) & (p < dims);
+      if (!(in[0] & in[1] & in[2])) {
+        ++outside;  // cannot happen: the sweep grid holds the robot's reach (tests check)
+        continue;
+      }
+      const v4i v = __builtin_convertvector(p, v4i);  // truncation == floor for p >= 0
+      words[(int64_t(v[1]) + ny * v[2]) * wpr + (v[0] >> 6)] |= 1ull << (v[0] & 63);
+      lo = lo < v ? lo : v;
+      hi = hi > v ? hi : v;
+    }
+  }
+  state_.samples += 2 * int64_t(count);
+  state_.outside += outside;
+  for (int a = 0; a < 3; ++a) state_.lo[size_t(a)] = lo[a], state_.hi[size_t(a)] = hi[a];
+  state_.last_word = -1;
+}
+
 void fill_arc_angles(double cos_lo, double sin_lo, double cos_step, double sin_step, int n, float* c, float* s) {
   // Sample i goes to lane i / m of group i % m (m groups of four).
   const int m = arc_angles_size(n) / 4;
@@ -209,6 +247,14 @@ void SampleMarker::mark_rotation(const ArcFrame& f, const ArcAngles& angles) {
   int64_t outside = 0;
   const int n = a.n;
   const bool fast = circle_inside(f, nx_, ny_, nz_, 3);
+  if (fast && bytes_ok && avx2_) {
+    LaneBox b{state_.lo, state_.hi};
+    mark_rotation_inside_avx2(f, a, bytes, int(8 * wpr), int(8 * nyw), b);
+    state_.samples += n + 1;
+    state_.lo = b.lo, state_.hi = b.hi;
+    state_.last_word = -1;
+    return;
+  }
   if (fast) {
     // The whole circle lies inside the grid: no sample needs the bounds test.
     for (int i = 0; i <= n; i += 4) {
@@ -340,6 +386,13 @@ void SampleMarker::mark_plane(const ArcFrame& f, const ArcAngles& angles, int nz
   int64_t outside = 0;
   const int n = a.n;
   const bool fast = circle_inside(f, nx_, ny_, 0, 2);
+  if (fast && bytes_ok && avx2_) {
+    LaneBox b{{pb[0], pb[1], 0}, {pb[2], pb[3], 0}};
+    mark_plane_inside_avx2(f, a, pbytes, int(8 * wpr), b);
+    state_.samples += int64_t(n + 1) * nzs;
+    pb = {b.lo[0], b.lo[1], b.hi[0], b.hi[1]};
+    return;
+  }
   if (fast) {
     // The whole circle lies inside the grid: no sample needs the bounds test.
     for (int i = 0; i <= n; i += 4) {

@@ -127,6 +127,20 @@ class SampleMarker {
     st.samples += 2;
     st.last_word = -1;
   }
+  // Whether the table kernels may take their 8-lane AVX2 paths (default: where the CPU
+  // has AVX2); off gives the 4-lane twins (tests compare the two).
+  void set_avx2(bool on);
+  bool avx2() const { return avx2_; }
+  // mark_two for a list of shortcut cells, with the marker's state (box, counts) in
+  // registers for the whole list: called one cell at a time, each call's box update waits
+  // on the previous call's stores of it. The same cells, box and counts as mark_two on each
+  // entry in turn (tests compare them).
+  struct TwoSamples {
+    const ArcFrame* f;
+    const float* c;
+    const float* s;
+  };
+  void mark_two_list(const TwoSamples* list, int count);
   Box box() const {
     if (state_.hi[0] < state_.lo[0]) return empty_box();
     return {state_.lo[0], state_.lo[1], state_.lo[2], state_.hi[0], state_.hi[1], state_.hi[2]};
@@ -161,15 +175,17 @@ class SampleMarker {
   int ny_i_;
   double nx_, ny_, nz_;
   bool bytes_ok_;  // byte indices of the grid fit in 31 bits (the table kernels' byte stores)
+  bool avx2_;      // the table kernels' in-grid paths run 8 lanes (arc_sweep_avx2.cpp)
   State state_;
 };
 
-// The arc frame of world point p (inline: it runs once per input point).
-inline ArcFrame arc_frame(const SweepMotion& m, const GridGeometry& g, const Vec3d& p) {
-  const double inv_c = 1.0 / g.voxel_size_m();
+// The arc frame of world point p (inline: it runs once per input point), with the grid's
+// origin and inverse cell size passed in (the sweep computes 1 / c once per stage: the same
+// value, without a division per point).
+inline ArcFrame arc_frame(const SweepMotion& m, const Vec3d& origin_m, double inv_c, const Vec3d& p) {
   ArcFrame f;
   if (m.prismatic) {
-    f.F0 = (p - g.origin_m()) * inv_c;
+    f.F0 = (p - origin_m) * inv_c;
     f.E1 = m.u * inv_c;
     f.E2 = Vec3d::Zero();
     return f;
@@ -179,10 +195,13 @@ inline ArcFrame arc_frame(const SweepMotion& m, const GridGeometry& g, const Vec
   const double h = w.dot(m.u);
   const Vec3d wr = w - h * m.u;
   f.r_m = wr.norm();
-  f.F0 = (m.a + h * m.u - g.origin_m()) * inv_c;
+  f.F0 = (m.a + h * m.u - origin_m) * inv_c;
   f.E1 = wr * inv_c;
   f.E2 = m.u.cross(wr) * inv_c;
   return f;
+}
+inline ArcFrame arc_frame(const SweepMotion& m, const GridGeometry& g, const Vec3d& p) {
+  return arc_frame(m, g.origin_m(), 1.0 / g.voxel_size_m(), p);
 }
 
 // Number of equal steps over a range of `range` (rad or m) such that the point moves at

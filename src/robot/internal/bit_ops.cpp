@@ -138,6 +138,50 @@ void reference_coarsen_or(const BitGrid& fine, BitGrid& coarse) {
   fine.for_each_set([&](int x, int y, int z) { coarse.set(x / 2, y / 2, z / 2); });
 }
 
+void or_shifted(const BitGrid& src, const Box& b, const Vec3i& off, BitGrid& dst) {
+  if (is_empty(b)) return;
+  const GridGeometry& dg = dst.geometry();
+  const int w0 = b[0] >> 6, w1 = b[3] >> 6, dw = dst.words_per_row();
+  // Source bit 64 w + k lands on destination bit 64 (w + q) + k + s: word w + q (shifted
+  // up by s) and, for k + s >= 64, word w + q + 1.
+  const int q = off.x() >> 6, s = off.x() & 63;  // floor division (arithmetic shift)
+  for (int z = b[2]; z <= b[5]; ++z) {
+    if (!(unsigned(z + off.z()) < unsigned(dg.nz()))) continue;
+    for (int y = b[1]; y <= b[4]; ++y) {
+      if (!(unsigned(y + off.y()) < unsigned(dg.ny()))) continue;
+      const uint64_t* r = src.row(y, z);
+      uint64_t* d = dst.row(y + off.y(), z + off.z());
+      for (int w = w0; w <= w1; ++w) {
+        const uint64_t bits = r[w];
+        if (!bits) continue;
+        const int lo = w + q, hi = lo + 1;
+        if (unsigned(lo) < unsigned(dw)) d[lo] |= (bits << s) & dst.row_word_mask(lo);
+        if (s && unsigned(hi) < unsigned(dw)) d[hi] |= (bits >> (64 - s)) & dst.row_word_mask(hi);
+      }
+    }
+  }
+}
+
+void reference_or_shifted(const BitGrid& src, const Box& b, const Vec3i& off, BitGrid& dst) {
+  if (is_empty(b)) return;
+  const GridGeometry& og = dst.geometry();
+  for (int z = b[2]; z <= b[5]; ++z) {
+    if (!(unsigned(z + off.z()) < unsigned(og.nz()))) continue;
+    for (int y = b[1]; y <= b[4]; ++y) {
+      if (!(unsigned(y + off.y()) < unsigned(og.ny()))) continue;
+      const uint64_t* r = src.row(y, z);
+      for (int w = b[0] >> 6; w <= b[3] >> 6; ++w) {
+        uint64_t bits = r[w];
+        while (bits) {
+          const int x = w * 64 + std::countr_zero(bits) + off.x();
+          bits &= bits - 1;
+          if (unsigned(x) < unsigned(og.nx())) dst.set(x, y + off.y(), z + off.z());
+        }
+      }
+    }
+  }
+}
+
 uint64_t reverse_bits(uint64_t v) {
   v = ((v >> 1) & 0x5555555555555555ull) | ((v & 0x5555555555555555ull) << 1);
   v = ((v >> 2) & 0x3333333333333333ull) | ((v & 0x3333333333333333ull) << 2);

@@ -37,6 +37,12 @@ void reference_dilate26_or(const BitGrid& src, BitGrid& dst);
 Box coarsen_or(const BitGrid& fine, const Box& fine_box, BitGrid& coarse);
 void reference_coarsen_or(const BitGrid& fine, BitGrid& coarse);
 
+// dst |= the bits of src's rows in b (every bit of the words that b's x range overlaps),
+// moved by off voxels; bits that land outside dst are dropped. Word-parallel (two shifted
+// ORs per source word); reference_or_shifted is its per-bit twin.
+void or_shifted(const BitGrid& src, const Box& b, const Vec3i& off, BitGrid& dst);
+void reference_or_shifted(const BitGrid& src, const Box& b, const Vec3i& off, BitGrid& dst);
+
 // Sets every voxel of `grid` inside box b that is not 6-connected through unset voxels
 // to b's border (enclosed cavities). b must have an unset border layer. Uses `outside`
 // as scratch (left dirty inside b; it is cleared first).
