@@ -453,27 +453,28 @@ int RobotModel::tool_index(std::string_view id) const {
 }
 
 bool RobotModel::within_limits(const std::vector<double>& q, double tol) const {
-  if (int(q.size()) != dof_) return false;
-  for (const Joint& j : joints_) {
+  return int(q.size()) == dof_ && !joint_limit_problem(*this, q, tol);
+}
+
+std::optional<JointLimitProblem> joint_limit_problem(const RobotModel& model, std::span<const double> q,
+                                                     double slack_m_or_rad) {
+  for (const Joint& j : model.joints()) {
     const double v = j.value(q[size_t(j.q_index)]);
-    if (j.bounded() && (v < j.lower - tol || v > j.upper + tol)) return false;
+    if (!j.bounded() || (v >= j.lower - slack_m_or_rad && v <= j.upper + slack_m_or_rad)) continue;
+    const char* unit = j.type == JointType::prismatic ? "m" : "rad";
+    return JointLimitProblem{j.q_index, fmt::format("joint '{}'{} at {:g} {} is outside its limits [{:.4f}, {:.4f}] {}",
+                                                    j.name, j.is_mimic ? fmt::format(" (mimic of '{}')", j.mimic_of) : "",
+                                                    v, unit, j.lower, j.upper, unit)};
   }
-  return true;
+  return std::nullopt;
 }
 
 void check_joint_limits(const RobotModel& model, std::span<const double> q, std::string_view source) {
   if (int(q.size()) != model.dof())
     throw ConfigError(fmt::format("{}: expected {} joint values (the dof of {}), got {}", source, model.dof(),
                                   model.urdf().string(), q.size()));
-  for (const Joint& j : model.joints()) {
-    const double v = j.value(q[size_t(j.q_index)]);
-    if (!j.bounded() || (v >= j.lower && v <= j.upper)) continue;
-    throw ConfigError(fmt::format("{}[{}]: joint '{}' of {}: expected a position within its limits "
-                                  "[{:.4f}, {:.4f}] {}, got {:g}{}",
-                                  source, j.q_index, j.name, model.urdf().string(), j.lower, j.upper,
-                                  j.type == JointType::prismatic ? "m" : "rad", v,
-                                  j.is_mimic ? fmt::format(" (mimic of '{}')", j.mimic_of) : ""));
-  }
+  if (auto p = joint_limit_problem(model, q))
+    throw ConfigError(fmt::format("{}[{}]: {} ({})", source, p->q_index, p->reason, model.urdf().string()));
 }
 
 RobotConfig robot_config_for(const std::filesystem::path& urdf, double max_accel_rad_s2, std::string id) {

@@ -5,6 +5,7 @@
 // are merged into one link; links are stored parents before children.
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -116,6 +117,18 @@ class RobotModel {
   GridGeometry fused_grid_;
   double reach_bound_m_ = 0.0;
 };
+
+// The one joint-limit rule of the product: the first bounded joint (mimics at the value
+// they follow) whose position under q lies outside its limits widened by slack_m_or_rad;
+// nullopt when every joint is within. q must hold dof() values. Used by within_limits,
+// check_joint_limits (tools and configuration) and the runtime's joint-state check (with
+// encoder slack).
+struct JointLimitProblem {
+  int q_index = 0;     // the entry of q that drives the joint
+  std::string reason;  // names the joint, its value and its limits
+};
+std::optional<JointLimitProblem> joint_limit_problem(const RobotModel& model, std::span<const double> q,
+                                                     double slack_m_or_rad = 0.0);
 
 // Throws ConfigError naming `source` (where q came from, e.g. "--q"), the joint, the URDF
 // and the limits when q does not hold dof() values or puts a bounded joint (mimics at the

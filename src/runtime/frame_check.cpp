@@ -167,14 +167,13 @@ void FrameChecker::check(const CycleInput& in, std::vector<char>& usable, std::v
 
 namespace {
 
-// The first joint of a finite state outside its limits or over its speed, as a reason.
+// The first joint of a finite state outside its limits (joint_limit_problem, the robot
+// module's rule) or over its speed, as a reason.
 std::optional<std::string> impossible_joint(const RobotModel& model, const RobotSample& s) {
+  if (auto p = joint_limit_problem(model, s.q, kJointLimitSlack)) return fmt::format("q[{}]: {}", p->q_index, p->reason);
   for (int k = 0; k < model.dof(); ++k) {
     const Joint& j = model.joints()[size_t(model.dof_joints()[size_t(k)])];
-    const double q = s.q[size_t(k)], qd = s.qd[size_t(k)];
-    if (j.bounded() && (q < j.lower - kJointLimitSlack || q > j.upper + kJointLimitSlack))
-      return fmt::format("joint {} ({}) at {:.4g} is outside its limits [{:.4g}, {:.4g}]", k, j.name, q, j.lower,
-                         j.upper);
+    const double qd = s.qd[size_t(k)];
     if (std::abs(qd) > j.max_velocity * kJointSpeedSlack)
       return fmt::format("joint {} ({}) moves at {:.4g}, over its velocity limit {:.4g}", k, j.name, qd,
                          j.max_velocity);

@@ -33,6 +33,29 @@ namespace {
 using v4f = float __attribute__((vector_size(16)));
 using v4i = int __attribute__((vector_size(16)));
 constexpr int kBranchlessLayers = 4;
+
+// The grid cell of sample p (cell units), with the box and outside count in registers for a
+// whole call: mark_rotation and mark_two_list mark each sample so (mark_two, their inline
+// twin in the header, does the same operations on the marker's state).
+struct CellMarker {
+  uint64_t* words;
+  int64_t wpr, ny;
+  v4f dims;
+  v4i lo, hi;
+  int64_t outside = 0;
+  void operator()(const v4f& p) {
+    const v4f zero = {0.f, 0.f, 0.f, 0.f};
+    const v4i in = (p >= zero) & (p < dims);
+    if (!(in[0] & in[1] & in[2])) {
+      ++outside;  // cannot happen: the sweep grid holds the robot's reach (tests check)
+      return;
+    }
+    const v4i v = __builtin_convertvector(p, v4i);  // truncation == floor for p >= 0
+    words[(int64_t(v[1]) + ny * v[2]) * wpr + (v[0] >> 6)] |= 1ull << (v[0] & 63);
+    lo = lo < v ? lo : v;
+    hi = hi > v ? hi : v;
+  }
+};
 }  // namespace
 
 // Calls mark(cos, sin) for the angles lo + i step, i = 0..n, by two interleaved recurrences
@@ -59,28 +82,13 @@ void SampleMarker::mark_rotation(const ArcFrame& f, double cos_lo, double sin_lo
   const v4f F0 = {float(f.F0.x()), float(f.F0.y()), float(f.F0.z()), 0.f};
   const v4f E1 = {float(f.E1.x()), float(f.E1.y()), float(f.E1.z()), 0.f};
   const v4f E2 = {float(f.E2.x()), float(f.E2.y()), float(f.E2.z()), 0.f};
-  const v4f dims = {float(nx_), float(ny_), float(nz_), 1.f};
-  const v4f zero = {0.f, 0.f, 0.f, 0.f};
-  v4i lo = {state_.lo[0], state_.lo[1], state_.lo[2], 0}, hi = {state_.hi[0], state_.hi[1], state_.hi[2], 0};
-  int64_t outside = 0;
-  uint64_t* const words = words_;
-  const int64_t wpr = wpr_, ny = ny_i_;
-  auto mark = [&](double c, double s) {
-    const v4f p = F0 + float(c) * E1 + float(s) * E2;
-    const v4i in = (p >= zero) & (p < dims);
-    if (!(in[0] & in[1] & in[2])) {
-      ++outside;  // cannot happen: the sweep grid holds the robot's reach (tests check)
-      return;
-    }
-    const v4i v = __builtin_convertvector(p, v4i);  // truncation == floor for p >= 0
-    words[(int64_t(v[1]) + ny * v[2]) * wpr + (v[0] >> 6)] |= 1ull << (v[0] & 63);
-    lo = lo < v ? lo : v;
-    hi = hi > v ? hi : v;
-  };
+  CellMarker cm{words_, wpr_, ny_i_, {float(nx_), float(ny_), float(nz_), 1.f},
+                {state_.lo[0], state_.lo[1], state_.lo[2], 0}, {state_.hi[0], state_.hi[1], state_.hi[2], 0}};
+  auto mark = [&](double c, double s) { cm(F0 + float(c) * E1 + float(s) * E2); };
   for_each_rotation(cos_lo, sin_lo, cos_step, sin_step, n, mark);
   state_.samples += n + 1;
-  state_.outside += outside;
-  for (int a = 0; a < 3; ++a) state_.lo[size_t(a)] = lo[a], state_.hi[size_t(a)] = hi[a];
+  state_.outside += cm.outside;
+  for (int a = 0; a < 3; ++a) state_.lo[size_t(a)] = cm.lo[a], state_.hi[size_t(a)] = cm.hi[a];
   state_.last_word = -1;
 }
 
@@ -141,12 +149,8 @@ void SampleMarker::mark_rotation_column(const ArcFrame& f, double cos_lo, double
 }
 
 void SampleMarker::mark_two_list(const TwoSamples* list, int count) {
-  const v4f dims = {float(nx_), float(ny_), float(nz_), 1.f};
-  const v4f zero = {0.f, 0.f, 0.f, 0.f};
-  v4i lo = {state_.lo[0], state_.lo[1], state_.lo[2], 0}, hi = {state_.hi[0], state_.hi[1], state_.hi[2], 0};
-  int64_t outside = 0;
-  uint64_t* const words = words_;
-  const int64_t wpr = wpr_, ny = ny_i_;
+  CellMarker cm{words_, wpr_, ny_i_, {float(nx_), float(ny_), float(nz_), 1.f},
+                {state_.lo[0], state_.lo[1], state_.lo[2], 0}, {state_.hi[0], state_.hi[1], state_.hi[2], 0}};
   for (int i = 0; i < count; ++i) {
     const ArcFrame& f = *list[i].f;
     const float* c = list[i].c;
@@ -155,22 +159,11 @@ void SampleMarker::mark_two_list(const TwoSamples* list, int count) {
     const v4f F0 = {float(f.F0.x()), float(f.F0.y()), float(f.F0.z()), 0.f};
     const v4f E1 = {float(f.E1.x()), float(f.E1.y()), float(f.E1.z()), 0.f};
     const v4f E2 = {float(f.E2.x()), float(f.E2.y()), float(f.E2.z()), 0.f};
-    for (int k = 0; k < 2; ++k) {
-      const v4f p = F0 + c[k] * E1 + s[k] * E2;
-      const v4i in = (p >= zero) & (p < dims);
-      if (!(in[0] & in[1] & in[2])) {
-        ++outside;  // cannot happen: the sweep grid holds the robot's reach (tests check)
-        continue;
-      }
-      const v4i v = __builtin_convertvector(p, v4i);  // truncation == floor for p >= 0
-      words[(int64_t(v[1]) + ny * v[2]) * wpr + (v[0] >> 6)] |= 1ull << (v[0] & 63);
-      lo = lo < v ? lo : v;
-      hi = hi > v ? hi : v;
-    }
+    for (int k = 0; k < 2; ++k) cm(F0 + c[k] * E1 + s[k] * E2);
   }
   state_.samples += 2 * int64_t(count);
-  state_.outside += outside;
-  for (int a = 0; a < 3; ++a) state_.lo[size_t(a)] = lo[a], state_.hi[size_t(a)] = hi[a];
+  state_.outside += cm.outside;
+  for (int a = 0; a < 3; ++a) state_.lo[size_t(a)] = cm.lo[a], state_.hi[size_t(a)] = cm.hi[a];
   state_.last_word = -1;
 }
 
