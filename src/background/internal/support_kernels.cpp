@@ -11,6 +11,7 @@
 #include "background/dilation.hpp"
 #include "background/internal/bit_rows.hpp"
 #include "background/internal/geodesic_round.hpp"
+#include "core/cpu_features.hpp"
 
 namespace cellguard::background::internal {
 
@@ -75,11 +76,6 @@ constexpr int64_t kParallelWords = 16384;
 constexpr int kMinChunkLayers = 4;
 // Rows up to this many words are one AVX2 register.
 constexpr int kAvx2Words = 4;
-
-bool cpu_has_avx2() {
-  static const bool has = __builtin_cpu_supports("avx2");
-  return has;
-}
 
 // next = cube(frontier rows around, 1) ∧ rem; rem ∖= next, a word at a time: the 3 x 3
 // frontier rows are ORed into u one word ahead, so that the dilation along x sees the

@@ -62,7 +62,7 @@ void preprocess(const SensorFusionModel& s, const DepthFrame& frame, SensorBuffe
     buf.mixed_pixels_removed = filter_mixed_pixels(s.config, s.mixed_pixel, *src, buf.filtered_m);
     src = &buf.filtered_m;
   }
-  avx2 = avx2 && projective::cpu_has_avx2();
+  avx2 = avx2 && cpu_has_avx2();
   const int64_t n = int64_t(s.width) * s.height;
   float* depth = buf.depth_m.data();
   const float* in = src->data();

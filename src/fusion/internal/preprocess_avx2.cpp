@@ -8,9 +8,11 @@
 #include <bit>
 #include <limits>
 
+#include "core/cpu_features.hpp"
+
 namespace cellguard::fusion::internal {
 
-#define CG_AVX2 __attribute__((target("avx2")))
+#define CG_AVX2 CELLGUARD_AVX2
 
 CG_AVX2 void rectify_avx2(const int32_t* map, const float* in, float* out, int64_t n) {
   const __m256i minus_one = _mm256_set1_epi32(-1);

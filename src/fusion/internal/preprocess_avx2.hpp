@@ -2,7 +2,7 @@
 // preprocess's per-pixel loops for 8 pixels at a time (AVX2), twins of the scalar loops in
 // preprocess.cpp: the same compares and float operations in lanes (no FMA), so the same
 // bits (test FastKernels.PreprocessAvx2MatchesTheScalarLoops). Only call them when
-// projective::cpu_has_avx2().
+// cpu_has_avx2() (core/cpu_features.hpp).
 #include <cstdint>
 
 #include "fusion/fusion_model.hpp"

@@ -14,11 +14,6 @@
 
 namespace cellguard::fusion::internal::projective {
 
-bool cpu_has_avx2() {
-  static const bool has = __builtin_cpu_supports("avx2");
-  return has;
-}
-
 namespace {
 
 // Voxels per batch: a block of 8^3; rows of larger blocks are run in several batches.
@@ -30,7 +25,7 @@ struct Batch {
   int8_t free[kBatch + 8];
 };
 
-#define CG_AVX2 __attribute__((target("avx2")))
+#define CG_AVX2 CELLGUARD_AVX2
 
 CG_AVX2 inline __m256i load_i(const int32_t* p) { return _mm256_load_si256(reinterpret_cast<const __m256i*>(p)); }
 

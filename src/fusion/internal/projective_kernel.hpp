@@ -11,6 +11,7 @@
 #include <cstdint>
 
 #include "core/bit_grid.hpp"
+#include "core/cpu_features.hpp"
 #include "core/geometry.hpp"
 #include "core/grid_geometry.hpp"
 #include "fusion/fused_grid.hpp"
@@ -213,9 +214,6 @@ inline void splat_setup(const SplatRow& row, int u0, SplatChunk& c) {
 // voxel and block indices computed there, then stored one by one. Same voxels (tests/fusion/
 // fusion_fast_kernels_test.cpp). Only call it when cpu_has_avx2().
 void splat_row_avx2(const FusionModel& m, int sensor, int v, SensorBuffers& buf);
-
-// True when this CPU runs AVX2 (checked once).
-bool cpu_has_avx2();
 
 // The per-voxel pass of per_voxel_block_fast with the footprint rule over 8 voxels at a
 // time (AVX2 gathers), the rows of the block batched so that short rows fill the lanes.

@@ -12,14 +12,9 @@
 
 namespace cellguard::robot_internal {
 
-bool cpu_has_avx2() {
-  static const bool has = __builtin_cpu_supports("avx2");
-  return has;
-}
-
 namespace {
 
-#define CG_AVX2 __attribute__((target("avx2")))
+#define CG_AVX2 CELLGUARD_AVX2
 
 // Byte ORs of eight cells: index and bit (low byte of each lane) through the stack, where
 // the scalar loads are forwarded from the two vector stores.

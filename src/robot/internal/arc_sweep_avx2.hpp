@@ -6,11 +6,10 @@
 #include <array>
 #include <cstdint>
 
+#include "core/cpu_features.hpp"
 #include "robot/internal/arc_sweep.hpp"
 
 namespace cellguard::robot_internal {
-
-bool cpu_has_avx2();
 
 // Cell box (inclusive) that the kernels extend.
 struct LaneBox {
