@@ -122,6 +122,14 @@ TEST(FastKernels, SameBitsAsTheReferenceOverRandomCycles) {
   }
 }
 
+// Byte-equal float arrays (so -0 and +0 differ; empty ones are equal).
+bool same_bits(const float* a, const float* b, int64_t na, int64_t nb) {
+  return na == nb && (na == 0 || std::memcmp(a, b, size_t(na) * sizeof(float)) == 0);
+}
+bool same_bits(const std::vector<float>& a, const std::vector<float>& b) {
+  return same_bits(a.data(), b.data(), int64_t(a.size()), int64_t(b.size()));
+}
+
 // preprocess's AVX2 per-pixel loops (rectification, range test, band lookup) against the
 // scalar ones on random depths: no return, NaN, inf, negative, beyond either range limit,
 // exactly at them, and image widths that are not a multiple of 8 lanes; with a distorted
@@ -158,12 +166,10 @@ TEST(FastKernels, PreprocessAvx2MatchesTheScalarLoops) {
       const std::string what = "trial " + std::to_string(trial) + " sensor " + std::to_string(i);
       EXPECT_EQ(a.valid_pixels, b.valid_pixels) << what;
       EXPECT_GT(b.valid_pixels, 0) << what;
-      EXPECT_EQ(0, std::memcmp(a.depth_m.data(), b.depth_m.data(), size_t(a.depth_m.size()) * 4)) << what;
-      EXPECT_EQ(0, std::memcmp(a.free_limit.data(), b.free_limit.data(), a.free_limit.size() * 4)) << what;
-      EXPECT_EQ(0, std::memcmp(a.occ_limit.data(), b.occ_limit.data(), a.occ_limit.size() * 4)) << what;
-      EXPECT_EQ(a.free_limit_returns.size(), b.free_limit_returns.size()) << what;
-      EXPECT_EQ(0, std::memcmp(a.free_limit_returns.data(), b.free_limit_returns.data(),
-                               a.free_limit_returns.size() * 4)) << what;
+      EXPECT_TRUE(same_bits(a.depth_m.data(), b.depth_m.data(), a.depth_m.size(), b.depth_m.size())) << what;
+      EXPECT_TRUE(same_bits(a.free_limit, b.free_limit)) << what;
+      EXPECT_TRUE(same_bits(a.occ_limit, b.occ_limit)) << what;
+      EXPECT_TRUE(same_bits(a.free_limit_returns, b.free_limit_returns)) << what;  // empty unless share < 1
       EXPECT_EQ(a.returns_sat, b.returns_sat) << what;
     }
   }
