@@ -13,5 +13,7 @@ struct CycleBenchArgs {
 };
 
 int run_cycle_bench(const CycleBenchArgs& args);
+// The same run: returns its JSON object, and prints the text table when print_text.
+std::string cycle_bench(const CycleBenchArgs& args, bool print_text);
 
 }  // namespace cellguard::app

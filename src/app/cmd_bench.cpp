@@ -1,4 +1,5 @@
-// `cellguard bench <stage>`: head-to-head timings of pipeline stages. `bench fusion` runs
+// `cellguard bench [<stage>]`: head-to-head timings of pipeline stages; alone, the cycle per
+// stage on the default scenario and the fusion ratio against OctoMap. `bench fusion` runs
 // evidence-grid fusion against OctoMap on identical frames of the paper testbed (testbed_workcell.yaml) at
 // several voxel sizes in one run (docs/fusion.md). `ratio` compares CPU time (all threads),
 // which a loaded machine does not distort; wall times are printed beside it. Other stages
@@ -36,7 +37,7 @@ std::string json_result(const fusion_bench::Result& r) {
       a.om_free, a.free_both);
 }
 
-void print_text(const fusion_bench::Result& r) {
+void print_text_line(const fusion_bench::Result& r) {
   const auto& a = r.agreement;
   std::cout << fmt::format(
       "voxel {:.3f} m: {} points/frame | wall: OctoMap {:.1f} ms, cellguard projective {:.2f} ms (ray-cast {:.1f} ms), "
@@ -48,7 +49,8 @@ void print_text(const fusion_bench::Result& r) {
       a.om_occupied, a.occupied_both, a.cg_free, a.om_free, a.free_both);
 }
 
-int run_fusion_bench(const FusionBenchArgs& args) {
+// The fusion head-to-head: returns its JSON object, and prints the text lines when print_text.
+std::string fusion_bench_json(const FusionBenchArgs& args, bool print_text) {
   const WorkcellConfig cfg = testbed_workcell();
   const fusion_bench::FrameSet frames = fusion_bench::synthetic_frames(cfg);
   fusion_bench::Options opt;
@@ -56,25 +58,59 @@ int run_fusion_bench(const FusionBenchArgs& args) {
   opt.cellguard_reps = args.reps;
   opt.octomap_reps = args.octomap_reps;
   opt.with_raycast = args.raycast;
-  std::vector<fusion_bench::Result> results;
-  for (double v : args.voxel_sizes_m) {
-    results.push_back(fusion_bench::run_resolution(cfg, v, frames, opt));
-    if (!args.json) print_text(results.back());
+  std::string out = fmt::format(R"({{"stage": "fusion", "frames": "{}", "threads": {}, "resolutions": [)",
+                                frames.source, args.threads);
+  for (size_t i = 0; i < args.voxel_sizes_m.size(); ++i) {
+    const fusion_bench::Result r = fusion_bench::run_resolution(cfg, args.voxel_sizes_m[i], frames, opt);
+    if (print_text) print_text_line(r);
+    out += (i ? ", " : "") + json_result(r);
   }
-  if (args.json) {
-    std::string out = fmt::format(R"({{"stage": "fusion", "frames": "{}", "threads": {}, "resolutions": [)",
-                                  frames.source, args.threads);
-    for (size_t i = 0; i < results.size(); ++i) out += (i ? ", " : "") + json_result(results[i]);
-    std::cout << out << "]}\n";
-  }
+  return out + "]}";
+}
+
+int run_fusion_bench(const FusionBenchArgs& args) {
+  const std::string json = fusion_bench_json(args, !args.json);
+  if (args.json) std::cout << json << "\n";
+  return exit_ok;
+}
+
+// `cellguard bench` alone: the whole cycle per stage on the default scenario, then the
+// fusion head-to-head with OctoMap (its ratio), at the same voxel sizes; --json prints
+// {"cycle": ..., "fusion": ...} as one object.
+struct OverviewArgs {
+  CycleBenchArgs cycle;
+  FusionBenchArgs fusion;
+  bool json = false;
+};
+
+int run_overview_bench(OverviewArgs a) {
+  a.fusion.voxel_sizes_m = a.cycle.voxel_sizes_m;
+  if (!a.json) std::cout << "The safety cycle per stage (default scenario, pre-rendered frames):\n";
+  const std::string cycle = cycle_bench(a.cycle, !a.json);
+  if (!a.json) std::cout << "Fusion against OctoMap on identical frames (testbed):\n";
+  const std::string fusion = fusion_bench_json(a.fusion, !a.json);
+  if (a.json) std::cout << fmt::format(R"({{"cycle": {}, "fusion": {}}})", cycle, fusion) << "\n";
   return exit_ok;
 }
 
 }  // namespace
 
 void register_bench(CLI::App& app, CommandResult& result) {
-  auto* cmd = app.add_subcommand("bench", "Benchmark a pipeline stage head to head with a baseline");
-  cmd->require_subcommand(1);
+  auto* cmd = app.add_subcommand(
+      "bench", "Benchmarks: alone, the whole cycle per stage on the default scenario and fusion against OctoMap");
+  cmd->require_subcommand(0, 1);
+  auto overview = std::make_shared<OverviewArgs>();
+  cmd->add_flag("--json", overview->json, "print one JSON object (cycle and fusion)");
+  cmd->add_option("--voxel-size", overview->cycle.voxel_sizes_m, "voxel sizes in metres (default 0.05 0.02)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--cycles", overview->cycle.cycles, "timed cycles per voxel size")->check(CLI::Range(1, 10000));
+  cmd->add_option("--reps", overview->fusion.reps, "timed fusion cycles (median)")->check(CLI::Range(1, 100000));
+  cmd->add_option("--octomap-reps", overview->fusion.octomap_reps, "timed OctoMap cycles (median)")
+      ->check(CLI::Range(1, 1000));
+  cmd->add_flag("!--no-raycast", overview->fusion.raycast, "skip timing the ray-cast reference integrator");
+  cmd->callback([&result, overview, cmd] {
+    if (cmd->get_subcommands().empty()) result.action = [overview] { return run_overview_bench(*overview); };
+  });
   auto args = std::make_shared<FusionBenchArgs>();
   auto* fusion = cmd->add_subcommand("fusion", "Evidence-grid fusion vs OctoMap insertPointCloud on identical frames");
   fusion->add_flag("--json", args->json, "print one JSON object");

@@ -48,17 +48,17 @@ CycleBenchResult bench_one(const sim::Scenario& base, double voxel_m, int cycles
 
 }  // namespace
 
-int run_cycle_bench(const CycleBenchArgs& a) {
+std::string cycle_bench(const CycleBenchArgs& a, bool print_text) {
   const sim::Scenario base = sim::scenario_by_name(a.scenario);
   std::string json = fmt::format(R"({{"stage": "cycle", "scenario": "{}", "resolutions": [)", base.name);
   for (size_t i = 0; i < a.voxel_sizes_m.size(); ++i) {
     const CycleBenchResult r = bench_one(base, a.voxel_sizes_m[i], a.cycles);
-    if (!a.json) std::cout << fmt::format("voxel {:.3f} m, {} armed cycles:\n", r.voxel_size_m, r.cycles);
+    if (print_text) std::cout << fmt::format("voxel {:.3f} m, {} armed cycles:\n", r.voxel_size_m, r.cycles);
     json += fmt::format(R"({}{{"voxel_size_m": {}, "cycles": {}, "stages": {{)", i ? ", " : "", r.voxel_size_m, r.cycles);
     for (int s = 0; s < runtime::kStageCount; ++s) {
       const auto stage = runtime::Stage(s);
       const runtime::Percentiles p = r.stats.of(stage);
-      if (!a.json)
+      if (print_text)
         std::cout << fmt::format("  {:<11} p50 {:8.2f} ms   p99 {:8.2f} ms   max {:8.2f} ms\n", runtime::to_string(stage),
                                  p.p50_ms, p.p99_ms, p.max_ms);
       json += fmt::format(R"({}"{}": {{"p50_ms": {:.3f}, "p99_ms": {:.3f}, "max_ms": {:.3f}}})", s ? ", " : "",
@@ -66,7 +66,12 @@ int run_cycle_bench(const CycleBenchArgs& a) {
     }
     json += "}}";
   }
-  if (a.json) std::cout << json << "]}\n";
+  return json + "]}";
+}
+
+int run_cycle_bench(const CycleBenchArgs& a) {
+  const std::string json = cycle_bench(a, !a.json);
+  if (a.json) std::cout << json << "\n";
   return exit_ok;
 }
 

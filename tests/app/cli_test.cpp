@@ -114,6 +114,20 @@ TEST(Cli, BenchCyclePrintsEveryStage) {
   EXPECT_EQ(run({"bench", "cycle", "--cycles", "0"}), 2);  // out of range
 }
 
+// `cellguard bench` alone: the cycle per stage on the default scenario and fusion against
+// OctoMap (its ratio) at the same voxel sizes, as one JSON object with --json.
+TEST(Cli, BenchAloneRunsTheCycleAndTheFusionRatio) {
+  testing::internal::CaptureStdout();
+  EXPECT_EQ(run({"bench", "--json", "--voxel-size", "0.1", "--cycles", "2", "--reps", "1", "--octomap-reps", "1",
+                 "--no-raycast"}),
+            0);
+  const std::string out = testing::internal::GetCapturedStdout();
+  for (const char* key : {"{\"cycle\": {\"stage\": \"cycle\", \"scenario\": \"default\"", "\"cycles\": 2", "\"total\"",
+                          "p99_ms", "\"fusion\": {\"stage\": \"fusion\"", "\"ratio\"", "\"octomap_ms\""})
+    EXPECT_NE(out.find(key), std::string::npos) << key << " in " << out;
+  EXPECT_EQ(run({"bench", "--cycles", "0"}), 2);  // out of range
+}
+
 // The embedded scenarios by name ("default", "testbed"), --no-people, and a scenario file that
 // is not there (bad input, not a crash).
 TEST(Cli, RunTakesTheEmbeddedScenariosByName) {
