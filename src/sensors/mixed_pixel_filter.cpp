@@ -1,5 +1,6 @@
 #include "sensors/mixed_pixel_filter.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -92,13 +93,20 @@ int64_t filter_mixed_pixels(const SensorConfig& s, const MixedPixelFilterParams&
   const DepthRange range = DepthRange::of(s);
   const Jump jump_of(s, p);
   const int W = in.width(), H = in.height(), PW = W + 4;
-  thread_local std::vector<float> padded;
-  padded.assign(size_t(PW) * size_t(H + 4), std::numeric_limits<float>::quiet_NaN());
-  for (int v = 0; v < H; ++v)
+  constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+  thread_local std::vector<float> padded;  // grows once per thread, then reused
+  padded.resize(size_t(PW) * size_t(H + 4));
+  // One pass: the 2-pixel frame (NaN) and the interior (sample()'s values).
+  std::fill(padded.begin(), padded.begin() + 2 * PW, kNaN);
+  std::fill(padded.end() - 2 * PW, padded.end(), kNaN);
+  for (int v = 0; v < H; ++v) {
+    float* row = padded.data() + size_t(v + 2) * PW;
+    row[0] = row[1] = row[W + 2] = row[W + 3] = kNaN;
     for (int u = 0; u < W; ++u) {
       const float z = in.at(u, v);
-      padded[size_t(v + 2) * PW + size_t(u + 2)] = range.valid(z) ? z : std::numeric_limits<float>::infinity();
+      row[u + 2] = range.valid(z) ? z : std::numeric_limits<float>::infinity();
     }
+  }
   // Offsets of the 1- and 2-pixel neighbours along the four axes of in_gap.
   const int64_t ax[4] = {1, PW, PW + 1, 1 - PW};
   int64_t n_removed = 0;

@@ -7,6 +7,7 @@
 #include <limits>
 #include <random>
 
+#include "core/cpu_features.hpp"
 #include "fusion/internal/depth_pyramid.hpp"
 #include "fusion/internal/integrators.hpp"
 #include "fusion_test_util.hpp"
@@ -135,6 +136,7 @@ bool same_bits(const std::vector<float>& a, const std::vector<float>& b) {
 // exactly at them, and image widths that are not a multiple of 8 lanes; with a distorted
 // lens (rectify map) and without, under both freeing rules.
 TEST(FastKernels, PreprocessAvx2MatchesTheScalarLoops) {
+  if (!cpu_has_avx2()) GTEST_SKIP() << "no AVX2 on this CPU: both runs would be the scalar loops";
   std::mt19937 rng(77);
   std::uniform_real_distribution<float> depth(0.0f, 12.0f);
   std::uniform_int_distribution<int> kind(0, 9);

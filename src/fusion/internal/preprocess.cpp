@@ -14,15 +14,14 @@ namespace cellguard::fusion::internal {
 
 namespace {
 
-// The scalar per-pixel loops (the twins of preprocess_avx2.hpp's).
-void rectify(const int32_t* map, const float* in, float* out, int64_t n) {
-  for (int64_t i = 0; i < n; ++i) out[i] = map[i] >= 0 ? in[map[i]] : 0.0f;
+// The scalar per-pixel loops (the twins of preprocess_avx2.hpp's) over pixels [i0, n).
+void rectify(const int32_t* map, const float* in, float* out, int64_t i0, int64_t n) {
+  for (int64_t i = i0; i < n; ++i) out[i] = map[i] >= 0 ? in[map[i]] : 0.0f;
 }
 
-int64_t pixel_limits(const SensorFusionModel& s, const float* in, float* depth, float* free0, float* occ0, float* fr,
-                     int64_t n) {
-  int64_t valid = 0;
-  for (int64_t i = 0; i < n; ++i) {
+void pixel_limits(const SensorFusionModel& s, const float* in, float* depth, float* free0, float* occ0, float* fr,
+                  int64_t i0, int64_t n, int64_t& valid) {
+  for (int64_t i = i0; i < n; ++i) {
     const float d = in[i];
     const bool ok = s.range.valid(d);
     const float b = ok ? s.band(d) : 0.0f;
@@ -30,12 +29,10 @@ int64_t pixel_limits(const SensorFusionModel& s, const float* in, float* depth, 
     // No return: 0 in both, so it never lets a voxel be free and never holds a hit.
     free0[i] = ok ? d - b : 0.0f;
     occ0[i] = ok ? d + b : 0.0f;
+    // The share rule: no-return pixels do not veto (+inf).
+    if (fr) fr[i] = ok ? free0[i] : std::numeric_limits<float>::infinity();
     valid += ok;
   }
-  // The share rule: no-return pixels do not veto (+inf).
-  if (fr)
-    for (int64_t i = 0; i < n; ++i) fr[i] = depth[i] > 0.0f ? free0[i] : std::numeric_limits<float>::infinity();
-  return valid;
 }
 
 // Exact return counts over any rectangle: a summed-area table with W + 1 columns.
@@ -67,14 +64,17 @@ void preprocess(const SensorFusionModel& s, const DepthFrame& frame, SensorBuffe
   float* depth = buf.depth_m.data();
   const float* in = src->data();
   if (!s.rectify_map.empty()) {
-    (avx2 ? rectify_avx2 : rectify)(s.rectify_map.data(), in, depth, n);
+    rectify(s.rectify_map.data(), in, depth, avx2 ? rectify_avx2(s.rectify_map.data(), in, depth, n) : 0, n);
     in = depth;
   }
   float* free0 = buf.free_limit.data();
   float* occ0 = buf.occ_limit.data();
   const bool share_rule = !buf.returns_sat.empty();
   float* fr = share_rule ? buf.free_limit_returns.data() : nullptr;
-  buf.valid_pixels = (avx2 ? pixel_limits_avx2 : pixel_limits)(s, in, depth, free0, occ0, fr, n);
+  int64_t valid = 0;
+  const int64_t done = avx2 ? pixel_limits_avx2(s, in, depth, free0, occ0, fr, n, valid) : 0;
+  pixel_limits(s, in, depth, free0, occ0, fr, done, n, valid);
+  buf.valid_pixels = valid;
   build_pyramid_fast(s.pyramid, free0, [](float a, float b) { return std::min(a, b); });
   build_pyramid_fast(s.pyramid, occ0, [](float a, float b) { return std::max(a, b); });
   if (share_rule) {

@@ -10,6 +10,7 @@
 #include <bit>
 #include <cstring>
 
+#include "fusion/internal/band_avx2.hpp"
 #include "fusion/internal/projective_kernel.hpp"
 
 namespace cellguard::fusion::internal::projective {
@@ -179,8 +180,7 @@ CG_AVX2 void splat_setup_avx2(const SplatRow& row, int u0, SplatChunk& c) {
   c.pixels = std::min(SplatChunk::kPixels, s.width - u0);
   const float* depth = row.depth + u0;
   const __m256 zero = _mm256_setzero_ps(), two = _mm256_set1_ps(2.0f);
-  const __m256 inv_step = _mm256_set1_ps(s.band.inv_step()), last_f = _mm256_set1_ps(float(s.band.last()));
-  const __m256i last = _mm256_set1_epi32(s.band.last()), one = _mm256_set1_epi32(1), two_i = _mm256_set1_epi32(2);
+  const __m256i one = _mm256_set1_epi32(1), two_i = _mm256_set1_epi32(2);
   const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
   const __m256 bx = _mm256_set1_ps(row.row_base.x()), by = _mm256_set1_ps(row.row_base.y()),
                bz = _mm256_set1_ps(row.row_base.z());
@@ -189,10 +189,7 @@ CG_AVX2 void splat_setup_avx2(const SplatRow& row, int u0, SplatChunk& c) {
     const __m256i live = _mm256_cmpgt_epi32(_mm256_set1_epi32(c.pixels - k), lane);
     const __m256 d = _mm256_maskload_ps(depth + k, live);
     const __m256 hit = _mm256_cmp_ps(d, zero, _CMP_GT_OQ);
-    const __m256 f = _mm256_mul_ps(d, inv_step);  // BandTable::operator()
-    const __m256i idx = _mm256_blendv_epi8(last, _mm256_add_epi32(_mm256_cvttps_epi32(f), one),
-                                           _mm256_castps_si256(_mm256_cmp_ps(f, last_f, _CMP_LT_OQ)));
-    const __m256 b = _mm256_mask_i32gather_ps(zero, s.band.data(), idx, hit, 4);
+    const __m256 b = band_lookup8(s.band, d, hit);
     const __m256 col = _mm256_sub_ps(_mm256_cvtepi32_ps(_mm256_add_epi32(_mm256_set1_epi32(u0 + k), lane)),
                                      _mm256_set1_ps(s.cx));
     const __m256 rx = _mm256_add_ps(bx, _mm256_mul_ps(dx, col));
