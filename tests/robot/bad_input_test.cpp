@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "core/config_error.hpp"
 #include "robot_test_util.hpp"
 
@@ -115,6 +117,43 @@ TEST(BadInput, PrimitivesAndContinuousJointLoad) {
   EXPECT_EQ(m.joints()[0].type, JointType::continuous);
   EXPECT_FALSE(m.joints()[0].bounded());
   for (const Link& l : m.links()) EXPECT_TRUE(l.voxels.watertight) << l.name;
+}
+
+}  // namespace
+}  // namespace cellguard
+
+namespace cellguard {
+namespace {
+
+// The one joint-limit rule checks a mimic joint at the value it follows: a driver inside its
+// own limits can put a mimic (multiplier 2) outside its limits; the reason names the mimic,
+// its driver and the q index, slack widens the limits, and within_limits agrees at every q.
+TEST(JointLimits, MimicJointIsCheckedAtTheValueItFollows) {
+  test::TempDir dir;
+  const auto file = dir.write("mimic.urdf", R"(<robot name="mimic">
+    <link name="base"><collision><geometry><box size="0.1 0.1 0.1"/></geometry></collision></link>
+    <link name="a"><collision><geometry><box size="0.1 0.1 0.1"/></geometry></collision></link>
+    <link name="b"><collision><geometry><box size="0.1 0.1 0.1"/></geometry></collision></link>
+    <joint name="drive" type="revolute"><parent link="base"/><child link="a"/><axis xyz="0 0 1"/>
+      <limit lower="-1" upper="1" velocity="1" effort="1"/></joint>
+    <joint name="follow" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
+      <origin xyz="0.2 0 0"/><mimic joint="drive" multiplier="2" offset="0"/>
+      <limit lower="-1.5" upper="1.5" velocity="2" effort="1"/></joint></robot>)");
+  const RobotModel m = RobotModel::load(robot_config_for(file, 5.0), test::test_grid(0.1));
+  ASSERT_EQ(m.dof(), 1);
+  for (int k = 0; k < 240; ++k) {
+    const double q = -1.195 + 0.01 * k;  // never on a limit (0.75, 0.76, 1, 1.02)
+    const std::vector<double> qs{q};
+    const bool inside = std::abs(q) <= 0.75;  // the mimic's limit 1.5 / 2 binds first
+    const auto p = joint_limit_problem(m, qs);
+    EXPECT_EQ(!p, inside) << q;
+    EXPECT_EQ(m.within_limits(qs, 0.0), inside) << q;
+    if (p && std::abs(q) <= 1.0) {
+      EXPECT_NE(p->reason.find("'follow' (mimic of 'drive')"), std::string::npos) << p->reason;
+      EXPECT_EQ(p->q_index, 0);
+    }
+    EXPECT_EQ(!joint_limit_problem(m, qs, 0.02), std::abs(2 * q) <= 1.52 && std::abs(q) <= 1.02) << q;
+  }
 }
 
 }  // namespace
