@@ -46,9 +46,10 @@ TEST(IntegratorAgreement, ProjectiveAgreesWithRaycastOnTheDefaultCell) {
 // Whole-block decisions are the fast path of the per-voxel rule: they may only turn
 // per-voxel "unknown" into "free" where the block's footprint proves it, never anything else.
 TEST(ProjectiveIntegrator, BlockShortcutsMatchThePerVoxelRule) {
+  for (double voxel : {0.1, 0.02})  // 4^3 blocks at both (at 2 cm since session 12)
   for (double share : {1.0, 0.25}) {
     WorkcellConfig c = testbed_workcell();
-    set_voxel_size(c, 0.1);
+    set_voxel_size(c, voxel);
     c.fusion.free_min_return_share = share;  // the shortcuts use the strict rule: valid for both
     const auto& frames = fusion_test::default_frames();
     const fusion::FusionModel model(c);
@@ -68,9 +69,9 @@ TEST(ProjectiveIntegrator, BlockShortcutsMatchThePerVoxelRule) {
         free_slow += b[k] < 0;
         if (a[k] == b[k]) continue;
         ++differ;
-        ASSERT_TRUE(a[k] < 0 && b[k] == 0) << "sensor " << i << " voxel " << k << " share " << share;
+        ASSERT_TRUE(a[k] < 0 && b[k] == 0) << "sensor " << i << " voxel " << k << " share " << share << " size " << voxel;
       }
-      EXPECT_LE(double(differ), 0.02 * double(free_slow)) << "sensor " << i << " share " << share;
+      EXPECT_LE(double(differ), 0.02 * double(free_slow)) << "sensor " << i << " share " << share << " size " << voxel;
     }
   }
 }
